@@ -1,0 +1,13 @@
+# Dependency direction inside core (DESIGN.md): engine -> recognition -> features/mapping -> geometry.
+add_subdirectory(common)
+add_subdirectory(geometry)
+add_subdirectory(session)
+add_subdirectory(sensor)
+add_subdirectory(sim)
+add_subdirectory(exploration)
+add_subdirectory(recording)
+
+add_library(haptoscope_core INTERFACE)
+target_link_libraries(haptoscope_core INTERFACE
+  haptoscope_common haptoscope_geometry haptoscope_session haptoscope_sensor haptoscope_sim
+  haptoscope_exploration haptoscope_recording)

@@ -1,0 +1,1 @@
+haptoscope_module(common)

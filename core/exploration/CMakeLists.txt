@@ -1,0 +1,1 @@
+haptoscope_module(exploration DEPS haptoscope_sim haptoscope_geometry)

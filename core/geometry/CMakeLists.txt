@@ -1,0 +1,1 @@
+haptoscope_module(geometry DEPS haptoscope_common Eigen3::Eigen)

@@ -1,0 +1,1 @@
+haptoscope_module(recording DEPS haptoscope_session haptoscope_sim haptoscope_exploration)

@@ -1,0 +1,2 @@
+# SQLite stays inside this module (DESIGN.md).
+haptoscope_module(session DEPS haptoscope_sensor haptoscope_geometry PRIVATE_DEPS SQLite::SQLite3)

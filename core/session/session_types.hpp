@@ -1,0 +1,64 @@
+#pragma once
+// The contents of one exploration session (.hsession), as plain values. The SQLite layout that
+// stores them is documented in sessions/FORMAT.md. Units: metres, radians.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/geometry/pose.hpp"
+#include "core/sensor/sensor_types.hpp"
+
+namespace haptoscope::session {
+
+struct SessionMetadata {
+  std::string created_utc;   // ISO 8601, e.g. 2026-12-13T04:41:07Z
+  std::string tool_version;  // Haptoscope version that wrote the file
+  std::uint64_t seed = 0;    // simulator seed (0 for hardware recordings)
+  std::string preset;        // ground | underwater | deep-sea | movable | corroded | hardware
+  std::string strategy;      // random-grasps | wuc | edge-following | manual
+  std::string object;        // object name as the recorder knew it (may be empty for blind runs)
+  std::string sensor_kind;   // standard | hi-res
+  bool movable = false;      // the object may move between steps (METHOD.md §7)
+  std::string notes;         // free text (the command line that recorded it, for simulations)
+};
+
+using sensor::SensorLayout;
+using sensor::SignalCurve;
+using sensor::TactileImage;
+
+// Space known to be empty at this step, in the believed world frame (§3.5, §8.6).
+struct FreeSpace {
+  std::vector<Eigen::Vector3f> points;     // samples of the swept finger-link volume
+  std::vector<Eigen::Vector3f> ray_origins;  // rays: every point from origin to end is free
+  std::vector<Eigen::Vector3f> ray_ends;
+};
+
+struct Step {
+  int index = 0;
+  bool valid = true;              // recorder's verdict (movable: > 40 contact points)
+  std::string action;             // what the explorer did, e.g. "wuc-approach", "rotate-and-touch"
+  geometry::Pose T_world_eef = geometry::Pose::Identity();  // believed wrist pose
+  std::vector<TactileImage> images;
+  FreeSpace free_space;
+};
+
+// Ground truth, kept apart from the measurements: per step because movable objects move.
+struct GroundTruth {
+  std::string object;             // object name
+  std::string mesh_path;          // mesh the simulator used (as given on the command line)
+  std::vector<geometry::Pose> T_world_object;  // one per step, same order as Session::steps
+};
+
+struct Session {
+  std::string path;  // file it was read from
+  int format_version = 0;
+  SessionMetadata metadata;
+  std::vector<SensorLayout> sensors;
+  std::vector<Step> steps;
+  GroundTruth ground_truth;
+  bool has_ground_truth = false;
+};
+
+}  // namespace haptoscope::session

@@ -1,0 +1,64 @@
+#pragma once
+// Grasping behaviours in simulation (§3.6): approach until contact, CloseFingers, OpenFingers.
+// All poses here are TRUE poses; the recorder applies the EEF error to what it records.
+
+#include <optional>
+#include <vector>
+
+#include "core/common/rng.hpp"
+#include "core/sensor/sensor_types.hpp"
+#include "core/sim/gripper.hpp"
+#include "core/sim/ray_caster.hpp"
+
+namespace haptoscope::sim {
+
+// Sensel measurement noise of a preset (METHOD.md §10), as position noise Q = diag(sx, sy, sz):
+// x/y shift where the sensel samples the surface, z perturbs the measured compression.
+struct SenselNoise {
+  double sigma_x = 0.0, sigma_y = 0.0, sigma_z = 0.0;  // m
+  double gain_spread = 0.0;  // relative std-dev of per-sensel calibration gains (drawn once per session)
+};
+
+struct CloseFingersOptions {
+  double target_compression = 0.5;  // a link stops when its deepest sensel reaches this compression
+  double joint_step = 0.01;         // rad per closing increment
+  double free_space_spacing = 0.008;  // sample spacing of the swept link volume (m)
+};
+
+struct GraspOutcome {
+  GripperState state;                       // final joint angles
+  std::vector<sensor::TactileImage> images; // one per pad, T_world_sensor = TRUE pose
+  std::vector<Eigen::Vector3f> swept_free_eef;  // free-space samples in the EEF frame
+  int contact_sensels = 0;                  // sensels over the contact threshold (all pads)
+};
+
+// Pure signal generation for one pad at a true pose: compression per sensel from rays along the pad
+// normal, gain, curve (Fig. 3.4) and noise. The object mesh is in world coordinates in `object`.
+[[nodiscard]] sensor::TactileImage simulate_pad(const sensor::SensorLayout& layout, const geometry::Pose& T_world_pad,
+                                                const RayCaster& object, const SenselNoise& noise, Rng& rng);
+
+// Compression in [0, 1] of every sensel of a pad (noiseless), for tests and the free-space rays.
+[[nodiscard]] std::vector<double> pad_compressions(const sensor::SensorLayout& layout,
+                                                   const geometry::Pose& T_world_pad, const RayCaster& object);
+
+// Moves the open gripper from T_world_eef_start along its +z until the first link or pad touches
+// the object or max_travel is used up. Returns the touching pose or nullopt when nothing was touched.
+[[nodiscard]] std::optional<geometry::Pose> approach_until_contact(const Gripper& gripper,
+                                                                   const GripperState& open_state,
+                                                                   const RayCaster& object,
+                                                                   const geometry::Pose& T_world_eef_start,
+                                                                   double max_travel);
+
+// CloseFingers from `start` (base rotation kept): each finger closes until its links touch or reach
+// their limits; records Tactile Images of all pads when done and the swept link volume.
+[[nodiscard]] GraspOutcome close_fingers(const Gripper& gripper, const GripperState& start, const RayCaster& object,
+                                         const geometry::Pose& T_world_eef,
+                                         const SenselNoise& noise, const CloseFingersOptions& options, Rng& rng);
+
+// Single-sensor free space (§8.6): rays behind every sensel's base, and through the foam of
+// non-contacting sensels, in the world frame of the pad.
+void sensel_free_rays(const sensor::SensorLayout& layout, const geometry::Pose& T_world_pad,
+                      const std::vector<double>& compressions, double ray_length,
+                      std::vector<Eigen::Vector3f>& origins, std::vector<Eigen::Vector3f>& ends);
+
+}  // namespace haptoscope::sim

@@ -1,0 +1,48 @@
+#pragma once
+// Triangle meshes for the simulator: loading through assimp with units and rescaling.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/common/result.hpp"
+
+namespace haptoscope::sim {
+
+struct Mesh {
+  std::vector<Eigen::Vector3d> vertices;       // metres, object frame
+  std::vector<Eigen::Vector3i> triangles;      // indices into vertices, counter-clockwise = outward
+};
+
+enum class Units { m, cm, mm };
+[[nodiscard]] bool parse_units(const std::string& text, Units& out);
+[[nodiscard]] double metres_per_unit(Units units);
+
+struct MeshLoadOptions {
+  Units units = Units::m;
+  double fit_max_length = 0.0;  // > 0: rescale so that the largest bounding-box side is this (m)
+  bool center = true;           // move the bounding-box centre to the origin
+};
+
+struct MeshReport {
+  std::vector<std::string> warnings;  // multiple parts, open edges, > 2M triangles
+  std::size_t parts = 0;
+  std::size_t open_edges = 0;
+  double surface_area = 0.0;          // m^2
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();  // bounding-box side lengths (m)
+};
+
+struct LoadedMesh {
+  Mesh mesh;
+  MeshReport report;
+};
+
+// Loads OBJ, STL, PLY, OFF, glTF (anything assimp reads). Rejects unreadable, empty, NaN vertices,
+// zero area, absurd size (largest side < 5 mm or > 5 m after units: a units mistake) with a message
+// naming the file.
+[[nodiscard]] Result<LoadedMesh> load_mesh(const std::string& path, const MeshLoadOptions& options);
+
+[[nodiscard]] double surface_area(const Mesh& mesh);
+[[nodiscard]] Eigen::Vector3d bounding_box_extent(const Mesh& mesh);
+
+}  // namespace haptoscope::sim

@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per folder: tests/<module>/*.cpp -> test_<module>. Tests link the libraries, never app sources.
+haptoscope_test_suite(common DEPS haptoscope_common)
+haptoscope_test_suite(geometry DEPS haptoscope_geometry)
+haptoscope_test_suite(session DEPS haptoscope_session)
+haptoscope_test_suite(sensor DEPS haptoscope_sensor)
+haptoscope_test_suite(sim DEPS haptoscope_sim)
+haptoscope_test_suite(exploration DEPS haptoscope_exploration)
+haptoscope_test_suite(recording DEPS haptoscope_recording haptoscope_session)
+haptoscope_test_suite(cli DEPS haptoscope_session)
+if(TARGET test_cli)
+  add_dependencies(test_cli haptoscope)
+  target_compile_definitions(test_cli PRIVATE HAPTOSCOPE_EXE="$<TARGET_FILE:haptoscope>")
+endif()
+
+add_subdirectory(fuzz)
