@@ -21,8 +21,12 @@ struct ContactPoint {
 // Gain-corrected signal of sensel j: raw / gain (the calibration table of §3.1).
 [[nodiscard]] double calibrated_signal(const SensorLayout& layout, const TactileImage& image, int j);
 
-// Eq 3.1 (and Eq 3.2 when sigma_sensel > 0 with the given rng seed): contact points in the pad frame.
-[[nodiscard]] std::vector<ContactPoint> contact_points_local(const TactileImage& image, const SensorLayout& layout,
+// Eq 3.1 (and Eq 3.2 when sigma_sensel > 0 with the given rng seed): contact points in the pad frame,
+// one per sensel with a calibrated signal e_j > contact_threshold * e_max, in sensel order. Signals past
+// the peak of Fig. 3.4 are (as on the real sensor) read as a smaller compression. The layout's
+// used_for_contact flag is not applied here: the caller chooses which pads feed the contact cloud.
+[[nodiscard]] std::vector<ContactPoint> contact_points_local(const TactileImage& image,
+                                                             const SensorLayout& layout,
                                                              const SensorModelParams& params,
                                                              unsigned long long noise_seed = 0);
 
