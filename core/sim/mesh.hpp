@@ -2,6 +2,7 @@
 // Triangle meshes for the simulator: loading through assimp with units and rescaling.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -10,8 +11,8 @@
 namespace haptoscope::sim {
 
 struct Mesh {
-  std::vector<Eigen::Vector3d> vertices;       // metres, object frame
-  std::vector<Eigen::Vector3i> triangles;      // indices into vertices, counter-clockwise = outward
+  std::vector<Eigen::Vector3d> vertices;   // metres, object frame
+  std::vector<Eigen::Vector3i> triangles;  // indices into vertices, counter-clockwise = outward
 };
 
 enum class Units { m, cm, mm };
@@ -28,7 +29,7 @@ struct MeshReport {
   std::vector<std::string> warnings;  // multiple parts, open edges, > 2M triangles
   std::size_t parts = 0;
   std::size_t open_edges = 0;
-  double surface_area = 0.0;          // m^2
+  double surface_area = 0.0;                         // m^2
   Eigen::Vector3d extent = Eigen::Vector3d::Zero();  // bounding-box side lengths (m)
 };
 
@@ -43,6 +44,17 @@ struct LoadedMesh {
 [[nodiscard]] Result<LoadedMesh> load_mesh(const std::string& path, const MeshLoadOptions& options);
 
 [[nodiscard]] double surface_area(const Mesh& mesh);
+[[nodiscard]] double triangle_area(const Mesh& mesh, std::size_t triangle);
 [[nodiscard]] Eigen::Vector3d bounding_box_extent(const Mesh& mesh);
+
+struct Aabb {
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero();
+  Eigen::Vector3d hi = Eigen::Vector3d::Zero();
+};
+// Axis-aligned bounding box of the vertices (zero box for an empty mesh).
+[[nodiscard]] Aabb bounding_box(const Mesh& mesh);
+
+// The mesh with every vertex mapped by T (e.g. T_world_object).
+[[nodiscard]] Mesh transformed(const Mesh& mesh, const Eigen::Isometry3d& T);
 
 }  // namespace haptoscope::sim
