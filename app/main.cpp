@@ -1,2 +1,41 @@
+// haptoscope: command-line entry point. Subcommands share the core library with the viewer.
+
 #include <cstdio>
-int main() { std::puts("haptoscope: under construction"); return 0; }
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "core/common/version.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "Haptoscope %s: tactile object recognition sessions\n"
+    "\n"
+    "usage: haptoscope COMMAND [ARGS]\n"
+    "\n"
+    "commands:\n"
+    "  record           record a simulated exploration session (--help for flags)\n"
+    "  session info     summarise a session file\n"
+    "  session export   write the cumulative contact cloud of a step as PLY or PCD\n"
+    "  --version        print the version\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::printf(kUsage, haptoscope::kToolVersion);
+    return args.empty() ? 2 : 0;
+  }
+  const std::string command = args[0];
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (command == "--version") {
+    std::printf("haptoscope %s\n", haptoscope::kToolVersion);
+    return 0;
+  }
+  if (command == "record") return haptoscope::app::run_record(rest);
+  if (command == "session") return haptoscope::app::run_session(rest);
+  std::fprintf(stderr, "haptoscope: unknown command \"%s\" (see: haptoscope --help)\n", command.c_str());
+  return 2;
+}

@@ -1,5 +1,6 @@
 # Dependency direction inside core (DESIGN.md): engine -> recognition -> features/mapping -> geometry.
 add_subdirectory(common)
+add_subdirectory(assets)
 add_subdirectory(geometry)
 add_subdirectory(session)
 add_subdirectory(sensor)
@@ -9,5 +10,5 @@ add_subdirectory(recording)
 
 add_library(haptoscope_core INTERFACE)
 target_link_libraries(haptoscope_core INTERFACE
-  haptoscope_common haptoscope_geometry haptoscope_session haptoscope_sensor haptoscope_sim
+  haptoscope_common haptoscope_assets haptoscope_geometry haptoscope_session haptoscope_sensor haptoscope_sim
   haptoscope_exploration haptoscope_recording)

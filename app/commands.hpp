@@ -1,0 +1,12 @@
+#pragma once
+// CLI subcommands. Each takes the arguments after its name and returns the process exit code.
+
+#include <string>
+#include <vector>
+
+namespace haptoscope::app {
+
+int run_record(const std::vector<std::string>& args);
+int run_session(const std::vector<std::string>& args);  // session info | session export
+
+}  // namespace haptoscope::app

@@ -1,0 +1,335 @@
+#include "core/recording/recorder.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+
+#include "core/common/rng.hpp"
+#include "core/common/version.hpp"
+#include "core/exploration/random_grasps.hpp"
+#include "core/exploration/widest_unexplored_cone.hpp"
+#include "core/geometry/voxel_grid.hpp"
+#include "core/sensor/sensor_model.hpp"
+#include "core/session/session_store.hpp"
+#include "core/sim/corrosion.hpp"
+#include "core/sim/grasp.hpp"
+#include "core/sim/gripper.hpp"
+#include "core/sim/ray_caster.hpp"
+#include "core/sim/scenario_presets.hpp"
+
+namespace haptoscope::recording {
+
+namespace {
+
+using geometry::Cloud;
+using geometry::Pose;
+using geometry::Vec3;
+
+// Purposes of the derived random streams (core/common/rng.hpp): one stream per concern and step, so
+// that changing one concern (e.g. the strategy) does not change the draws of another.
+enum Purpose : std::uint64_t {
+  kObjectPose = 1,
+  kStrategy = 2,
+  kSensel = 3,
+  kEefError = 4,
+  kObjectMotion = 5,
+  kGains = 6,
+  kCorrosion = 7,
+};
+
+constexpr double kCumulativeLeaf = 0.002;  // believed cloud kept for WUC only (m)
+constexpr int kMovableMinContacts = 40;    // METHOD.md §7: valid only with > 40 contact points
+constexpr int kSingleContactPadId = 5;     // middle finger (2), distal link (1): id = 2 * finger + link
+
+sim::Mesh transform_mesh(const sim::Mesh& mesh, const Pose& T) {
+  sim::Mesh out = mesh;
+  for (Eigen::Vector3d& v : out.vertices) v = T * v;
+  return out;
+}
+
+Vec3 random_unit_vector(Rng& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (;;) {
+    const Vec3 v(n(rng), n(rng), n(rng));
+    if (v.norm() > 1e-9) return v.normalized();
+  }
+}
+
+// Uniformly distributed rotation (Shoemake 1992) and a position near the origin.
+Pose random_object_pose(Rng& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double u1 = u(rng), u2 = u(rng), u3 = u(rng);
+  const double two_pi = 2.0 * std::numbers::pi;
+  const Eigen::Quaterniond q(std::sqrt(u1) * std::cos(two_pi * u3), std::sqrt(1 - u1) * std::sin(two_pi * u2),
+                             std::sqrt(1 - u1) * std::cos(two_pi * u2), std::sqrt(u1) * std::sin(two_pi * u3));
+  std::uniform_real_distribution<double> offset(-0.02, 0.02);
+  Pose T = Pose::Identity();
+  T.linear() = q.normalized().toRotationMatrix();
+  T.translation() = Vec3(offset(rng), offset(rng), offset(rng));
+  return T;
+}
+
+// Wrist pose looking along -approach_from (z axis = approach direction) at `start`, with a roll.
+Pose wrist_pose(const Vec3& start, const Vec3& approach_dir, double roll) {
+  Pose T = Pose::Identity();
+  T.linear() = geometry::frame_with_z_axis(approach_dir) * Eigen::AngleAxisd(roll, Vec3::UnitZ()).toRotationMatrix();
+  T.translation() = start;
+  return T;
+}
+
+// Coupled base-joint angles of the Rotate-and-Touch grasps from one wrist pose, between the extremes.
+double rotate_and_touch_angle(int index, int count, double max_rotation) {
+  if (count <= 1) return 0.0;
+  const double span = 0.8 * max_rotation;
+  return -span + 2.0 * span * index / (count - 1);
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+Status validate(const RecordOptions& o) {
+  if (o.steps < 1 || o.steps > 10000)
+    return make_error("", "--steps", "must be between 1 and 10000, got " + std::to_string(o.steps));
+  if (!(o.motion_sigma_t >= 0.0 && o.motion_sigma_t <= 0.2))
+    return make_error("", "--motion-cm", "must be between 0 and 20 cm");
+  if (o.out_path.empty()) return make_error("", "--out", "an output file is required");
+  if (o.rotations_per_placement < 1) return make_error("", "rotations_per_placement", "must be >= 1");
+  return ok_status();
+}
+
+// The exploration strategy's wrist placements (true poses: the simulated robot moves in the true world).
+class Explorer {
+ public:
+  Explorer(Strategy strategy, const RecordOptions& options, const sim::Gripper& gripper)
+      : strategy_(strategy), options_(options), gripper_(gripper) {}
+
+  struct Placement {
+    Pose T_world_eef;     // wrist pose for CloseFingers
+    bool touched = false;
+    double base_rotation = 0.0;
+    std::string action;
+  };
+
+  Placement next(const sim::Mesh& world_mesh, const sim::RayCaster& caster, const Cloud& believed_cloud,
+                 const Vec3& approximate_object_position, Rng& rng) {
+    const sim::GripperState open;
+    const double max_rotation = gripper_.geometry().base_rotation_max;
+    std::uniform_real_distribution<double> roll(-std::numbers::pi, std::numbers::pi);
+    if (strategy_ == Strategy::random_grasps) {
+      const exploration::GraspTarget target =
+          exploration::random_grasp_target(world_mesh, rng, options_.s_objmax);
+      std::uniform_real_distribution<double> rotation(-max_rotation, max_rotation);
+      return approach(target.T_world_eef_start, caster, open, rotation(rng), "random-grasp");
+    }
+    // Widest Unexplored Cone: a new wrist pose after the Rotate-and-Touch grasps of the last one.
+    if (rotation_index_ == 0 || !placement_) {
+      Vec3 axis;
+      Vec3 vertex;
+      if (believed_cloud.empty()) {
+        axis = random_unit_vector(rng);  // first approach: the approximate object position is known
+        vertex = approximate_object_position;
+      } else {
+        vertex = Vec3::Zero();
+        for (const Vec3& p : believed_cloud) vertex += p;
+        vertex /= static_cast<double>(believed_cloud.size());
+        axis = exploration::widest_unexplored_cone(believed_cloud, vertex).axis;
+      }
+      const Vec3 start = vertex + axis * 2.0 * options_.s_objmax;
+      placement_ = approach(wrist_pose(start, -axis, roll(rng)), caster, open, 0.0, "wuc-approach");
+    }
+    Placement p = *placement_;
+    p.base_rotation = rotate_and_touch_angle(rotation_index_, options_.rotations_per_placement, max_rotation);
+    if (rotation_index_ > 0) p.action = "rotate-and-touch";
+    rotation_index_ = (rotation_index_ + 1) % options_.rotations_per_placement;
+    return p;
+  }
+
+ private:
+  Placement approach(const Pose& start, const sim::RayCaster& caster, const sim::GripperState& open,
+                     double base_rotation, const std::string& action) {
+    const double max_travel = 4.0 * options_.s_objmax;
+    Placement p;
+    p.base_rotation = base_rotation;
+    if (auto touch = sim::approach_until_contact(gripper_, open, caster, start, max_travel)) {
+      p.T_world_eef = *touch;
+      p.touched = true;
+      p.action = action;
+    } else {
+      // Missed: close the fingers where the wrist passed closest to the target.
+      p.T_world_eef = start;
+      p.T_world_eef.translation() += start.linear().col(2) * 2.0 * options_.s_objmax;
+      p.action = action + "-missed";
+    }
+    return p;
+  }
+
+  Strategy strategy_;
+  const RecordOptions& options_;
+  const sim::Gripper& gripper_;
+  std::optional<Placement> placement_;
+  int rotation_index_ = 0;
+};
+
+int count_contacts(const sensor::TactileImage& image, const sensor::SensorLayout& layout, double threshold) {
+  int n = 0;
+  for (int j = 0; j < layout.rows * layout.cols; ++j)
+    if (sensor::calibrated_signal(layout, image, j) > threshold * layout.e_max) ++n;
+  return n;
+}
+
+}  // namespace
+
+bool parse_strategy(const std::string& text, Strategy& out) {
+  if (text == "random-grasps") {
+    out = Strategy::random_grasps;
+    return true;
+  }
+  if (text == "wuc") {
+    out = Strategy::wuc;
+    return true;
+  }
+  return false;
+}
+
+const char* to_string(Strategy strategy) { return strategy == Strategy::wuc ? "wuc" : "random-grasps"; }
+
+Result<RecordSummary> record_session(const RecordOptions& options, const ProgressFn& progress) {
+  const auto started = std::chrono::steady_clock::now();
+  if (Status valid = validate(options); !valid) return valid.error();
+  Result<sim::ScenarioPreset> preset = sim::preset_by_name(options.preset);
+  if (!preset) return preset.error();
+  Result<sim::LoadedMesh> loaded = sim::load_mesh(options.mesh_path, options.mesh_options);
+  if (!loaded) return loaded.error();
+
+  const std::uint64_t seed = options.seed;
+  sim::Mesh object = loaded->mesh;
+  if (preset->corroded) object = sim::corrode(object, sim::CorrosionParams{}, derive_seed(seed, kCorrosion, 0));
+
+  const sensor::PadKind pad_kind = options.pad_kind.value_or(preset->default_pad);
+  const sim::Gripper gripper(pad_kind);
+  std::vector<sensor::SensorLayout> layouts = gripper.pads();
+  Rng gain_rng(derive_seed(seed, kGains, 0));
+  for (sensor::SensorLayout& layout : layouts)
+    sim::draw_calibration_gains(layout, preset->sensel_noise.gain_spread, gain_rng);
+
+  // Underwater / deep-sea: one pad (middle finger distal) senses contact; the other links only sweep
+  // free space, so only that pad's Tactile Images are recorded.
+  std::vector<int> recorded_pads;
+  if (preset->single_contact_pad) {
+    recorded_pads = {kSingleContactPadId};
+  } else {
+    for (const sensor::SensorLayout& layout : layouts) recorded_pads.push_back(layout.id);
+  }
+  std::vector<sensor::SensorLayout> recorded_layouts;
+  for (int id : recorded_pads) recorded_layouts.push_back(layouts[static_cast<std::size_t>(id)]);
+
+  session::SessionMetadata metadata;
+  metadata.created_utc = utc_now();
+  metadata.tool_version = kToolVersion;
+  metadata.seed = seed;
+  metadata.preset = preset->name;
+  metadata.strategy = to_string(options.strategy);
+  const std::string object_name =
+      options.object_name.empty() ? std::filesystem::path(options.mesh_path).stem().string() : options.object_name;
+  metadata.object = object_name;
+  metadata.sensor_kind = sensor::to_string(pad_kind);
+  metadata.movable = preset->movable;
+  metadata.notes = options.notes;
+
+  auto writer = session::SessionWriter::create(options.out_path, metadata, recorded_layouts, object_name,
+                                               options.mesh_path, options.overwrite);
+  if (!writer) return writer.error();
+
+  Pose T_world_object = options.T_world_object.value_or(Pose::Identity());
+  if (!options.T_world_object) {
+    Rng pose_rng(derive_seed(seed, kObjectPose, 0));
+    T_world_object = random_object_pose(pose_rng);
+  }
+
+  const sensor::SensorModelParams sensor_model;
+  Explorer explorer(options.strategy, options, gripper);
+  Cloud believed_cloud;
+  RecordSummary summary;
+  std::unique_ptr<sim::RayCaster> caster;
+  sim::Mesh world_mesh;
+
+  for (int t = 0; t < options.steps; ++t) {
+    if (!caster) {
+      world_mesh = transform_mesh(object, T_world_object);
+      caster = std::make_unique<sim::RayCaster>(world_mesh);
+    }
+    Rng strategy_rng(derive_seed(seed, kStrategy, static_cast<std::uint64_t>(t)));
+    const auto placement =
+        explorer.next(world_mesh, *caster, believed_cloud, T_world_object.translation(), strategy_rng);
+
+    sim::GripperState start;
+    start.base_rotation = placement.base_rotation;
+    Rng sensel_rng(derive_seed(seed, kSensel, static_cast<std::uint64_t>(t)));
+    sim::CloseFingersOptions close_options;
+    // Tactile Images are recorded when CloseFingers completes (§3.6).
+    sim::GraspOutcome grasp = sim::close_fingers(gripper, start, *caster, placement.T_world_eef,
+                                                 preset->sensel_noise, close_options, sensel_rng);
+
+    // The robot records where it believes the wrist was: the EEF error enters the recorded poses,
+    // not the true contact (METHOD.md §10).
+    Rng eef_rng(derive_seed(seed, kEefError, static_cast<std::uint64_t>(t)));
+    const Pose T_world_eef_believed = sim::sample_eef_error(*preset, eef_rng) * placement.T_world_eef;
+
+    session::Step step;
+    step.index = t;
+    step.action = placement.action;
+    step.T_world_eef = T_world_eef_believed;
+    int contacts = 0;
+    for (std::size_t k = 0; k < recorded_pads.size(); ++k) {
+      sensor::TactileImage image = grasp.images[static_cast<std::size_t>(recorded_pads[k])];
+      image.T_world_sensor = T_world_eef_believed * gripper.T_eef_pad(recorded_pads[k], grasp.state);
+      const sensor::SensorLayout& layout = recorded_layouts[k];
+      // The simulated pads have unit gains; the session's pads have calibration gains (§3.1).
+      for (std::size_t j = 0; j < image.signals.size(); ++j)
+        image.signals[j] = static_cast<float>(image.signals[j] * layout.gain[j]);
+      contacts += count_contacts(image, layout, sensor_model.contact_threshold);
+      const Cloud points = sensor::contact_points_world(image, layout, sensor_model);
+      believed_cloud.insert(believed_cloud.end(), points.begin(), points.end());
+      step.images.push_back(std::move(image));
+    }
+    const Eigen::Isometry3f T_believed_f = T_world_eef_believed.cast<float>();
+    step.free_space.points.reserve(grasp.swept_free_eef.size());
+    for (const Eigen::Vector3f& p : grasp.swept_free_eef) step.free_space.points.push_back(T_believed_f * p);
+
+    step.valid = preset->movable ? contacts > kMovableMinContacts : contacts > 0;
+    if (Status appended = (*writer)->append_step(step, T_world_object); !appended) return appended.error();
+
+    believed_cloud = geometry::voxel_grid_filter(believed_cloud, kCumulativeLeaf);
+    summary.steps += 1;
+    summary.valid_steps += step.valid ? 1 : 0;
+    summary.contact_points += contacts;
+    if (progress)
+      progress(StepReport{t, options.steps, step.valid, contacts, static_cast<int>(step.free_space.points.size()),
+                          step.action});
+
+    // Movable objects move between steps, but not after an invalid step (METHOD.md §7, §10).
+    if (preset->movable && step.valid) {
+      Rng motion_rng(derive_seed(seed, kObjectMotion, static_cast<std::uint64_t>(t)));
+      const Pose motion = sim::sample_object_motion(options.motion_sigma_t, preset->motion_sigma_r, motion_rng);
+      Pose moved = Pose::Identity();
+      moved.linear() = motion.linear() * T_world_object.linear();
+      moved.translation() = T_world_object.translation() + motion.translation();
+      T_world_object = moved;
+      caster.reset();
+    }
+  }
+  if (Status closed = (*writer)->close(); !closed) return closed.error();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return summary;
+}
+
+}  // namespace haptoscope::recording
