@@ -2,35 +2,63 @@
 // Reading and writing .hsession files (SQLite). Writers append one step per transaction (WAL), so a
 // writer killed at any moment leaves a readable file with every completed step. Readers treat the
 // file as untrusted input: defensive mode, bounded blobs and counts, errors as values.
+// The file format is documented in sessions/FORMAT.md.
 
+#include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/common/result.hpp"
 #include "core/session/session_types.hpp"
 
 namespace haptoscope::session {
 
-inline constexpr int kFormatVersion = 1;
-inline constexpr int kApplicationId = 0x48415054;  // "HAPT"
+inline constexpr int kFormatVersion = 1;           // PRAGMA user_version
+inline constexpr int kApplicationId = 0x48415054;  // PRAGMA application_id, "HAPT"
 
 class SessionWriter {
  public:
-  // Creates a new session file. Fails if the file exists unless overwrite is true.
-  [[nodiscard]] static Result<std::unique_ptr<SessionWriter>> create(const std::string& path,
-                                                                     const SessionMetadata& metadata,
-                                                                     const std::vector<SensorLayout>& sensors,
-                                                                     const std::string& gt_object,
-                                                                     const std::string& gt_mesh_path,
-                                                                     bool overwrite);
+  // Creates a new session file and writes metadata, sensors and (when gt_object or gt_mesh_path is
+  // non-empty) the ground-truth object in one transaction. Fails if the file exists unless
+  // overwrite is true (then the file and its -wal/-shm/-journal are replaced).
+  [[nodiscard]] static Result<std::unique_ptr<SessionWriter>> create(
+      const std::string& path, const SessionMetadata& metadata, const std::vector<SensorLayout>& sensors,
+      const std::string& gt_object, const std::string& gt_mesh_path, bool overwrite);
+  SessionWriter() = default;
+  SessionWriter(const SessionWriter&) = delete;
+  SessionWriter& operator=(const SessionWriter&) = delete;
   virtual ~SessionWriter() = default;
+
   // Appends one step (measurements and its ground-truth pose) in a single transaction.
+  // step.index must equal the number of steps appended before (0, 1, 2, ...). The step is checked
+  // against the limits and sensors first, so everything written can be read back.
+  // Sessions created without ground truth must use the overload without a pose.
   [[nodiscard]] virtual Status append_step(const Step& step, const geometry::Pose& T_world_object_true) = 0;
-  // Checkpoints the WAL and closes the file.
+  [[nodiscard]] virtual Status append_step(const Step& step) = 0;
+
+  // Number of steps committed so far.
+  [[nodiscard]] virtual std::size_t steps_written() const = 0;
+
+  // Checkpoints the WAL, leaves a single self-contained file (journal_mode=DELETE) and closes it.
   [[nodiscard]] virtual Status close() = 0;
 };
 
 // Reads a whole session. Every error message names the file, and where relevant the step and field.
 [[nodiscard]] Result<Session> read_session(const std::string& path);
+
+// What a session holds, without decoding images or free space (file browsers, `haptoscope info`).
+// Runs the same header, version and schema checks as read_session.
+struct SessionSummary {
+  std::string path;
+  int format_version = 0;
+  SessionMetadata metadata;
+  std::size_t steps = 0;
+  std::size_t valid_steps = 0;
+  std::size_t sensors = 0;
+  bool has_ground_truth = false;
+  std::string gt_object;
+};
+[[nodiscard]] Result<SessionSummary> read_session_summary(const std::string& path);
 
 }  // namespace haptoscope::session

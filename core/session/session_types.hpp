@@ -30,15 +30,15 @@ using sensor::TactileImage;
 
 // Space known to be empty at this step, in the believed world frame (§3.5, §8.6).
 struct FreeSpace {
-  std::vector<Eigen::Vector3f> points;     // samples of the swept finger-link volume
+  std::vector<Eigen::Vector3f> points;       // samples of the swept finger-link volume
   std::vector<Eigen::Vector3f> ray_origins;  // rays: every point from origin to end is free
   std::vector<Eigen::Vector3f> ray_ends;
 };
 
 struct Step {
   int index = 0;
-  bool valid = true;              // recorder's verdict (movable: > 40 contact points)
-  std::string action;             // what the explorer did, e.g. "wuc-approach", "rotate-and-touch"
+  bool valid = true;   // recorder's verdict (movable: > 40 contact points)
+  std::string action;  // what the explorer did, e.g. "wuc-approach", "rotate-and-touch"
   geometry::Pose T_world_eef = geometry::Pose::Identity();  // believed wrist pose
   std::vector<TactileImage> images;
   FreeSpace free_space;
@@ -46,8 +46,8 @@ struct Step {
 
 // Ground truth, kept apart from the measurements: per step because movable objects move.
 struct GroundTruth {
-  std::string object;             // object name
-  std::string mesh_path;          // mesh the simulator used (as given on the command line)
+  std::string object;                          // object name
+  std::string mesh_path;                       // mesh the simulator used (as given on the command line)
   std::vector<geometry::Pose> T_world_object;  // one per step, same order as Session::steps
 };
 

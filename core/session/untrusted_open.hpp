@@ -1,0 +1,20 @@
+#pragma once
+// Opens a session file as untrusted input: header magic, application_id and format version are
+// checked before any table is read; SQLite runs in defensive mode with tight limits, without
+// triggers, views or extensions; the schema is checked against session_schema.
+
+#include <string>
+
+#include "core/common/result.hpp"
+#include "core/session/sqlite_handle.hpp"
+
+namespace haptoscope::session::detail {
+
+struct OpenedFile {
+  DbHandle db;
+  int format_version = 0;
+};
+
+[[nodiscard]] Result<OpenedFile> open_untrusted(const std::string& path);
+
+}  // namespace haptoscope::session::detail
