@@ -19,6 +19,10 @@
 #include <cstdint>
 #include <numeric>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace haptoscope::sim {
 
 namespace {
@@ -84,9 +88,9 @@ struct Box {
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }
-  void grow(const Box& b) {
-    grow(b.lo);
-    grow(b.hi);
+  void grow(const Box& b) {  // an empty b (lo = +inf, hi = -inf) leaves the box unchanged
+    lo = {std::min(lo.x, b.lo.x), std::min(lo.y, b.lo.y), std::min(lo.z, b.lo.z)};
+    hi = {std::max(hi.x, b.hi.x), std::max(hi.y, b.hi.y), std::max(hi.z, b.hi.z)};
   }
   [[nodiscard]] double half_area() const {
     if (lo.x > hi.x) return 0.0;
@@ -97,35 +101,88 @@ struct Box {
 
 inline double axis(const Vec& v, int a) { return a == 0 ? v.x : (a == 1 ? v.y : v.z); }
 
-// Flattened depth-first node: left child is the next node, `offset` is the right child (inner) or the
-// first triangle (leaf, count > 0).
-struct alignas(64) Node {
+// Binary build node, depth first: the left child is the next node, `offset` is the right child (inner)
+// or the first triangle (leaf, count > 0). Converted to Node2 for traversal.
+struct BuildNode {
   double lo[3];
   double hi[3];
   std::int32_t offset;
   std::int32_t count;
 };
 
-// Slab test; returns the entry distance or +inf when missed.
-inline double hit_box(const Node& n, const Vec& o, const Vec& inv, double t_min, double t_max) {
-  double t0x = (n.lo[0] - o.x) * inv.x, t1x = (n.hi[0] - o.x) * inv.x;
-  double t0y = (n.lo[1] - o.y) * inv.y, t1y = (n.hi[1] - o.y) * inv.y;
-  double t0z = (n.lo[2] - o.z) * inv.z, t1z = (n.hi[2] - o.z) * inv.z;
-  const double enter =
-      std::max(std::max(std::min(t0x, t1x), std::min(t0y, t1y)), std::max(std::min(t0z, t1z), t_min));
-  const double exit =
-      std::min(std::min(std::max(t0x, t1x), std::max(t0y, t1y)), std::min(std::max(t0z, t1z), t_max));
-  // Slab distances are rounded; widen by a few ulps so that a hit on a box face is never lost.
-  return enter <= exit + 1e-12 * std::abs(exit) ? enter : INFINITY;
+// Traversal node: the boxes of both children in one cache line (float, rounded outwards), tested
+// together in double precision with SSE2. child[k] is an inner node index (count[k] == 0) or the first
+// triangle of a leaf (count[k] > 0).
+struct alignas(64) Node2 {
+  float lo_x[2], lo_y[2], lo_z[2];
+  float hi_x[2], hi_y[2], hi_z[2];
+  std::int32_t child[2];
+  std::int32_t count[2];
+};
+static_assert(sizeof(Node2) == 64);
+
+inline float round_down(double v) {
+  float f = static_cast<float>(v);
+  if (static_cast<double>(f) > v) f = std::nextafter(f, -INFINITY);
+  return f;
+}
+inline float round_up(double v) {
+  float f = static_cast<float>(v);
+  if (static_cast<double>(f) < v) f = std::nextafter(f, INFINITY);
+  return f;
+}
+
+struct Ray {
+  Vec o, d, inv;
+};
+
+// Slab test of both children; entry distances in t[0], t[1] (+inf when missed).
+inline void hit_children(const Node2& n, const Ray& r, double t_min, double t_max, double t[2]) {
+#if defined(__SSE2__)
+  auto load = [](const float* f) {
+    return _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(f))));
+  };
+  const __m128d ox = _mm_set1_pd(r.o.x), oy = _mm_set1_pd(r.o.y), oz = _mm_set1_pd(r.o.z);
+  const __m128d ix = _mm_set1_pd(r.inv.x), iy = _mm_set1_pd(r.inv.y), iz = _mm_set1_pd(r.inv.z);
+  const __m128d t0x = _mm_mul_pd(_mm_sub_pd(load(n.lo_x), ox), ix),
+                t1x = _mm_mul_pd(_mm_sub_pd(load(n.hi_x), ox), ix);
+  const __m128d t0y = _mm_mul_pd(_mm_sub_pd(load(n.lo_y), oy), iy),
+                t1y = _mm_mul_pd(_mm_sub_pd(load(n.hi_y), oy), iy);
+  const __m128d t0z = _mm_mul_pd(_mm_sub_pd(load(n.lo_z), oz), iz),
+                t1z = _mm_mul_pd(_mm_sub_pd(load(n.hi_z), oz), iz);
+  const __m128d enter = _mm_max_pd(_mm_max_pd(_mm_min_pd(t0x, t1x), _mm_min_pd(t0y, t1y)),
+                                   _mm_max_pd(_mm_min_pd(t0z, t1z), _mm_set1_pd(t_min)));
+  __m128d exit = _mm_min_pd(_mm_min_pd(_mm_max_pd(t0x, t1x), _mm_max_pd(t0y, t1y)),
+                            _mm_min_pd(_mm_max_pd(t0z, t1z), _mm_set1_pd(t_max)));
+  // Slab distances are rounded; widen a little so that a hit on a box face is never lost.
+  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7FFFFFFFFFFFFFFFll));
+  exit = _mm_add_pd(exit, _mm_mul_pd(_mm_and_pd(exit, abs_mask), _mm_set1_pd(1e-12)));
+  const __m128d result = _mm_or_pd(_mm_and_pd(_mm_cmple_pd(enter, exit), enter),
+                                   _mm_andnot_pd(_mm_cmple_pd(enter, exit), _mm_set1_pd(INFINITY)));
+  _mm_storeu_pd(t, result);
+#else
+  const float* lo[3] = {n.lo_x, n.lo_y, n.lo_z};
+  const float* hi[3] = {n.hi_x, n.hi_y, n.hi_z};
+  const double o[3] = {r.o.x, r.o.y, r.o.z}, inv[3] = {r.inv.x, r.inv.y, r.inv.z};
+  for (int k = 0; k < 2; ++k) {
+    double enter = t_min, exit = t_max;
+    for (int a = 0; a < 3; ++a) {
+      const double t0 = (lo[a][k] - o[a]) * inv[a], t1 = (hi[a][k] - o[a]) * inv[a];
+      enter = std::max(enter, std::min(t0, t1));
+      exit = std::min(exit, std::max(t0, t1));
+    }
+    t[k] = enter <= exit + 1e-12 * std::abs(exit) ? enter : INFINITY;
+  }
+#endif
 }
 
 constexpr int kBins = 12;
 constexpr int kMaxLeaf = 8;
-constexpr double kTraversalCost = 1.0;  // relative to one triangle test
+constexpr double kTraversalCost = 2.0;  // relative to one triangle test
 
 class Builder {
  public:
-  Builder(const Mesh& mesh, std::vector<Node>& nodes, std::vector<int>& order)
+  Builder(const Mesh& mesh, std::vector<BuildNode>& nodes, std::vector<int>& order)
       : nodes_(nodes), order_(order) {
     const std::size_t n = mesh.triangles.size();
     boxes_.resize(n);
@@ -237,14 +294,14 @@ class Builder {
   }
 
   void set_bounds(int index, const Box& b) {
-    Node& n = nodes_[static_cast<std::size_t>(index)];
+    BuildNode& n = nodes_[static_cast<std::size_t>(index)];
     // Padded boxes: a ray lying exactly in a box's face plane (zero direction component) or grazing
     // it within rounding still enters the box, so no triangle on the face is lost.
     n.lo[0] = b.lo.x - pad_, n.lo[1] = b.lo.y - pad_, n.lo[2] = b.lo.z - pad_;
     n.hi[0] = b.hi.x + pad_, n.hi[1] = b.hi.y + pad_, n.hi[2] = b.hi.z + pad_;
   }
 
-  std::vector<Node>& nodes_;
+  std::vector<BuildNode>& nodes_;
   std::vector<int>& order_;
   std::vector<Box> boxes_;
   std::vector<Vec> centroids_;
@@ -253,71 +310,112 @@ class Builder {
 };
 
 inline Vec inverse(const Vec& d) {
-  // A zero component becomes a huge finite value: (b - o) * inv stays a number (0 * inf would be NaN).
+  // A zero component becomes a huge finite value: (b - o) * inv stays a number (0 * inf would be NaN);
+  // the padded boxes make a ray lying in a box plane count as inside.
   auto inv = [](double c) { return 1.0 / (c != 0.0 ? c : 1e-300); };
   return {inv(d.x), inv(d.y), inv(d.z)};
+}
+
+// Converts the binary build tree into Node2 (each inner build node becomes one Node2 holding its
+// children's boxes); returns the index of the emitted node.
+int emit(const std::vector<BuildNode>& build, int index, std::vector<Node2>& out) {
+  const int self = static_cast<int>(out.size());
+  out.emplace_back();
+  const BuildNode& b = build[static_cast<std::size_t>(index)];
+  const int children[2] = {index + 1, b.offset};
+  for (int k = 0; k < 2; ++k) {
+    const BuildNode& c = build[static_cast<std::size_t>(children[k])];
+    Node2& n = out[static_cast<std::size_t>(self)];
+    n.lo_x[k] = round_down(c.lo[0]), n.lo_y[k] = round_down(c.lo[1]), n.lo_z[k] = round_down(c.lo[2]);
+    n.hi_x[k] = round_up(c.hi[0]), n.hi_y[k] = round_up(c.hi[1]), n.hi_z[k] = round_up(c.hi[2]);
+    n.count[k] = c.count;
+    n.child[k] = c.count > 0 ? c.offset : 0;
+    if (c.count == 0) {
+      const int child = emit(build, children[k], out);
+      out[static_cast<std::size_t>(self)].child[k] = child;
+    }
+  }
+  return self;
 }
 
 }  // namespace
 
 struct RayCaster::Impl {
   Mesh mesh;
-  std::vector<Node> nodes;
-  std::vector<Tri> tris;  // in BVH order
-  std::vector<int> ids;   // original triangle index of tris[i]
-  int max_depth = 0;      // tree depth: the traversal stack never holds more entries
+  std::vector<Node2> nodes;  // empty when the whole tree is one leaf
+  std::vector<Tri> tris;     // in BVH order
+  std::vector<int> ids;      // original triangle index of tris[i]
+  int max_depth = 0;         // tree depth: the traversal stack never holds more entries
+
+  // Tests the triangles [first, first + count); true when any_hit and a hit was found.
+  template <bool any_hit>
+  bool leaf(int first, int count, const Ray& r, double t_min, double& t_max, int& found) const {
+    for (int i = first, e = first + count; i < e; ++i) {
+      double t;
+      if (intersect(tris[static_cast<std::size_t>(i)], r.o, r.d, t_min, t_max, t)) {
+        t_max = t;
+        found = i;
+        if constexpr (any_hit) return true;
+      }
+    }
+    return false;
+  }
 
   // Closest (any_hit = false) or first found (any_hit = true) hit; returns the index into tris or -1.
   template <bool any_hit>
   int traverse(const Vec& o, const Vec& d, double t_min, double& t_max) const {
-    if (nodes.empty()) return -1;
-    const Vec inv = inverse(d);
-    std::array<int, 64> local;
-    std::vector<int> heap;
-    int* stack = local.data();
+    int found = -1;
+    if (tris.empty()) return found;
+    const Ray r{o, d, inverse(d)};
+    if (nodes.empty()) {  // a single leaf: no boxes worth testing
+      leaf<any_hit>(0, static_cast<int>(tris.size()), r, t_min, t_max, found);
+      return found;
+    }
+    struct Entry {
+      int node;
+      double t;
+    };
+    std::array<Entry, 64> local;
+    std::vector<Entry> heap;
+    Entry* stack = local.data();
     if (max_depth > static_cast<int>(local.size())) {
       heap.resize(static_cast<std::size_t>(max_depth));
       stack = heap.data();
     }
     int top = 0;
-    int found = -1;
     int node = 0;
-    if (hit_box(nodes[0], o, inv, t_min, t_max) == INFINITY) return -1;
     for (;;) {
-      const Node& n = nodes[static_cast<std::size_t>(node)];
-      if (n.count > 0) {
-        for (int i = n.offset, e = n.offset + n.count; i < e; ++i) {
-          double t;
-          if (intersect(tris[static_cast<std::size_t>(i)], o, d, t_min, t_max, t)) {
-            t_max = t;
-            found = i;
-            if constexpr (any_hit) return found;
-          }
+      const Node2& n = nodes[static_cast<std::size_t>(node)];
+      double t[2];
+      hit_children(n, r, t_min, t_max, t);
+      const int near = t[1] < t[0] ? 1 : 0, far = 1 - near;
+      // Leaves first (nearest first): their hits shrink t_max before inner children are entered.
+      for (const int k : {near, far}) {
+        if (n.count[k] > 0 && t[k] != INFINITY) {
+          if (leaf<any_hit>(n.child[k], n.count[k], r, t_min, t_max, found)) return found;
         }
-      } else {
-        const int left = node + 1, right = n.offset;
-        const double tl = hit_box(nodes[static_cast<std::size_t>(left)], o, inv, t_min, t_max);
-        const double tr = hit_box(nodes[static_cast<std::size_t>(right)], o, inv, t_min, t_max);
-        if (tl != INFINITY && tr != INFINITY) {
-          const bool left_first = tl <= tr;
-          node = left_first ? left : right;
-          stack[top++] = left_first ? right : left;
-          continue;
-        }
-        if (tl != INFINITY) {
-          node = left;
-          continue;
-        }
-        if (tr != INFINITY) {
-          node = right;
-          continue;
-        }
+      }
+      // A leaf hit may have lowered t_max below the entry of the other child (same widening as the box test).
+      const double limit = t_max + 1e-12 * std::abs(t_max);
+      const bool in_near = n.count[near] == 0 && t[near] != INFINITY && t[near] <= limit;
+      const bool in_far = n.count[far] == 0 && t[far] != INFINITY && t[far] <= limit;
+      if (in_near) {
+        if (in_far) stack[top++] = {n.child[far], t[far]};
+        node = n.child[near];
+        continue;
+      }
+      if (in_far) {
+        node = n.child[far];
+        continue;
       }
       // Pop the next node that may still hold a closer hit.
       for (;;) {
         if (top == 0) return found;
-        node = stack[--top];
-        if (hit_box(nodes[static_cast<std::size_t>(node)], o, inv, t_min, t_max) != INFINITY) break;
+        const Entry& e = stack[--top];
+        if (e.t <= t_max + 1e-12 * std::abs(t_max)) {
+          node = e.node;
+          break;
+        }
       }
     }
   }
@@ -325,8 +423,13 @@ struct RayCaster::Impl {
 
 RayCaster::RayCaster(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   impl_->mesh = mesh;
-  const Builder builder(impl_->mesh, impl_->nodes, impl_->ids);
+  std::vector<BuildNode> build;
+  const Builder builder(impl_->mesh, build, impl_->ids);
   impl_->max_depth = builder.max_depth();
+  if (!build.empty() && build.front().count == 0) {
+    impl_->nodes.reserve(build.size() / 2 + 1);
+    emit(build, 0, impl_->nodes);
+  }
   impl_->tris.reserve(impl_->ids.size());
   for (int id : impl_->ids) impl_->tris.push_back(make_tri(impl_->mesh, id));
 }
