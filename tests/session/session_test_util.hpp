@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -195,6 +196,27 @@ inline void raw_exec(const std::string& path, const std::string& sql) {
   EXPECT_EQ(rc, SQLITE_OK) << (err ? err : "") << " in: " << sql;
   sqlite3_free(err);
   sqlite3_close(db);
+}
+
+// Runs one statement with ?1 bound to a blob (for crafting malformed blobs).
+inline void raw_exec_blob(const std::string& path, const std::string& sql,
+                          const std::vector<unsigned char>& blob) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
+  sqlite3_exec(db, "PRAGMA ignore_check_constraints = ON", nullptr, nullptr, nullptr);
+  sqlite3_stmt* stmt = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  sqlite3_bind_blob(stmt, 1, blob.data(), static_cast<int>(blob.size()), SQLITE_TRANSIENT);
+  EXPECT_EQ(sqlite3_step(stmt), SQLITE_DONE) << sqlite3_errmsg(db) << " in: " << sql;
+  sqlite3_finalize(stmt);
+  sqlite3_close(db);
+}
+
+// 16 little-endian float64 (the pose blob layout).
+inline std::vector<unsigned char> pose_blob(const std::array<double, 16>& m) {
+  std::vector<unsigned char> out(128);
+  std::memcpy(out.data(), m.data(), 128);  // the test platform is little-endian (x86-64, arm64)
+  return out;
 }
 
 inline std::vector<char> read_bytes(const std::string& path) {
