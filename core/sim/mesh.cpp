@@ -1,4 +1,8 @@
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <numeric>
+#include <unordered_map>
 
 #include "core/sim/mesh.hpp"
 
@@ -65,6 +69,106 @@ Mesh transformed(const Mesh& mesh, const Eigen::Isometry3d& T) {
   out.vertices.reserve(mesh.vertices.size());
   for (const auto& v : mesh.vertices) out.vertices.push_back(T * v);
   return out;
+}
+
+namespace {
+
+int find_root(std::vector<int>& parent, int v) {
+  while (parent[static_cast<std::size_t>(v)] != v) {
+    parent[static_cast<std::size_t>(v)] =
+        parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
+    v = parent[static_cast<std::size_t>(v)];
+  }
+  return v;
+}
+
+struct PositionHash {
+  std::size_t operator()(const Eigen::Vector3d& v) const {
+    std::uint64_t h = 0;
+    for (int k = 0; k < 3; ++k) {
+      std::uint64_t bits;
+      const double c = v[k] == 0.0 ? 0.0 : v[k];  // -0 and +0 weld
+      std::memcpy(&bits, &c, sizeof bits);
+      h = (h ^ bits) * 0x100000001B3ull + 0x9E3779B97F4A7C15ull;
+    }
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+}  // namespace
+
+std::size_t count_parts(const Mesh& mesh) {
+  std::vector<int> parent(mesh.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<char> used(mesh.vertices.size(), 0);
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) used[static_cast<std::size_t>(t[k])] = 1;
+    const int a = find_root(parent, t[0]);
+    parent[static_cast<std::size_t>(find_root(parent, t[1]))] = a;
+    parent[static_cast<std::size_t>(find_root(parent, t[2]))] = a;
+  }
+  std::size_t parts = 0;
+  for (std::size_t v = 0; v < parent.size(); ++v) {
+    if (used[v] && find_root(parent, static_cast<int>(v)) == static_cast<int>(v)) ++parts;
+  }
+  return parts;
+}
+
+std::size_t count_open_edges(const Mesh& mesh) {
+  std::vector<std::uint64_t> edges;
+  edges.reserve(mesh.triangles.size() * 3);
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const auto a = static_cast<std::uint32_t>(std::min(t[k], t[(k + 1) % 3]));
+      const auto b = static_cast<std::uint32_t>(std::max(t[k], t[(k + 1) % 3]));
+      edges.push_back((static_cast<std::uint64_t>(a) << 32) | b);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  std::size_t open = 0;
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) ++open;
+    i = j;
+  }
+  return open;
+}
+
+void weld_vertices(Mesh& mesh) {
+  std::unordered_map<Eigen::Vector3d, int, PositionHash> index;
+  index.reserve(mesh.vertices.size());
+  std::vector<int> remap(mesh.vertices.size());
+  std::vector<Eigen::Vector3d> vertices;
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    Eigen::Vector3d p = mesh.vertices[v];
+    for (int k = 0; k < 3; ++k) p[k] = p[k] == 0.0 ? 0.0 : p[k];
+    const auto [it, inserted] = index.emplace(p, static_cast<int>(vertices.size()));
+    if (inserted) vertices.push_back(p);
+    remap[v] = it->second;
+  }
+  std::vector<Eigen::Vector3i> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3i r(remap[static_cast<std::size_t>(t[0])], remap[static_cast<std::size_t>(t[1])],
+                            remap[static_cast<std::size_t>(t[2])]);
+    if (r[0] != r[1] && r[1] != r[2] && r[0] != r[2]) triangles.push_back(r);
+  }
+  // Drop unused vertices (keeps first-use order of the survivors).
+  std::vector<int> compact(vertices.size(), -1);
+  Mesh out;
+  for (auto& t : triangles) {
+    for (int k = 0; k < 3; ++k) {
+      int& c = compact[static_cast<std::size_t>(t[k])];
+      if (c < 0) {
+        c = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(vertices[static_cast<std::size_t>(t[k])]);
+      }
+      t[k] = c;
+    }
+  }
+  out.triangles = std::move(triangles);
+  mesh = std::move(out);
 }
 
 }  // namespace haptoscope::sim

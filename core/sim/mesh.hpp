@@ -54,6 +54,15 @@ struct Aabb {
 // Axis-aligned bounding box of the vertices (zero box for an empty mesh).
 [[nodiscard]] Aabb bounding_box(const Mesh& mesh);
 
+// Topology by vertex index (weld coincident vertices first, as load_mesh does):
+// connected components of triangles sharing a vertex, and edges used by exactly one triangle.
+[[nodiscard]] std::size_t count_parts(const Mesh& mesh);
+[[nodiscard]] std::size_t count_open_edges(const Mesh& mesh);
+
+// Merges vertices with bit-identical positions, drops triangles that use a vertex twice and vertices no
+// triangle uses.
+void weld_vertices(Mesh& mesh);
+
 // The mesh with every vertex mapped by T (e.g. T_world_object).
 [[nodiscard]] Mesh transformed(const Mesh& mesh, const Eigen::Isometry3d& T);
 
