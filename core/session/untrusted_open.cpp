@@ -107,10 +107,11 @@ void harden(sqlite3* db) {
 
 Result<std::int64_t> pragma_int(sqlite3* db, const std::string& path, const char* sql) {
   Statement s(db, sql);
-  if (!s.valid()) return make_error(path, "", "not a readable SQLite database (" + s.error() + ")");
+  if (!s.valid())
+    return make_error(path, "", "damaged or not an SQLite database (SQLite: " + s.error() + ")");
   const int rc = s.step();
   if (rc != SQLITE_ROW)
-    return make_error(path, "", "not a readable SQLite database (" + last_error(db) + ")");
+    return make_error(path, "", "damaged or not an SQLite database (SQLite: " + last_error(db) + ")");
   return static_cast<std::int64_t>(sqlite3_column_int64(s.get(), 0));
 }
 
