@@ -1,0 +1,1 @@
+haptoscope_bench(session_open DEPS haptoscope_session)
