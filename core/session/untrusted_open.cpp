@@ -202,7 +202,11 @@ Result<OpenedFile> open_untrusted(const std::string& path) {
                           " is not a Haptoscope session format (expected 1 ... " +
                           std::to_string(kFormatVersion) + ")");
   // Migration policy (FORMAT.md): older formats are migrated in memory here, never on disk. Format 1
-  // is the first, so there is nothing older to migrate yet.
+  // is the first, so no migration step exists yet and anything older is refused.
+  if (*version < kFormatVersion)
+    return make_error(path, "",
+                      "format " + std::to_string(*version) + " is older than " +
+                          std::to_string(kFormatVersion) + " and cannot be migrated");
   if (Status s = check_schema(db.get(), path); !s) return s.error();
   return OpenedFile{std::move(db), static_cast<int>(*version)};
 }
