@@ -314,3 +314,53 @@ TEST_F(CorruptFile, LeftoverWalIsRead) {
 
 }  // namespace
 }  // namespace haptoscope::session::test
+
+namespace haptoscope::session::test {
+namespace {
+
+// A writer destroyed without close() leaves a WAL-mode file (SQLite checkpoints and removes the
+// -wal on the last close): still a complete, readable session.
+TEST_F(CorruptFile, WriterDestroyedWithoutClose) {
+  const std::string path = file("noclose.hsession");
+  const auto sensors = make_layouts(2, 4, 4);
+  std::vector<Step> steps;
+  {
+    auto writer = SessionWriter::create(path, make_metadata(), sensors, "mug", "m.obj", false);
+    ASSERT_TRUE(writer.ok());
+    for (int k = 0; k < 3; ++k) {
+      steps.push_back(make_step(k, sensors));
+      ASSERT_TRUE((*writer)->append_step(steps.back(), make_object_pose(k)).ok());
+    }
+  }
+  EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
+  auto r = read_session(path);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->steps.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_TRUE(steps_equal(r->steps[k], steps[k]));
+}
+
+// The empty -wal a checkpoint can leave behind is ignored (immutable open of the main file).
+TEST_F(CorruptFile, EmptyLeftoverWal) {
+  const std::string path = write_session("emptywal.hsession", 2);
+  write_bytes(path + "-wal", {}, 0);
+  auto r = read_session(path);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->steps.size(), 2u);
+}
+
+// Garbage in a leftover -wal: SQLite ignores frames whose checksums fail, so the main file's
+// committed content is read (or an Error); never a crash.
+TEST_F(CorruptFile, GarbageLeftoverWal) {
+  const std::string path = write_session("badwal.hsession", 2);
+  std::vector<char> junk(8192);
+  for (std::size_t i = 0; i < junk.size(); ++i) junk[i] = static_cast<char>(i * 131 + 7);
+  write_bytes(path + "-wal", junk, junk.size());
+  auto r = read_session(path);
+  if (r.ok()) {
+    ASSERT_EQ(r->steps.size(), 2u);
+    for (std::size_t k = 0; k < 2; ++k) EXPECT_TRUE(steps_equal(r->steps[k], steps_[k]));
+  }
+}
+
+}  // namespace
+}  // namespace haptoscope::session::test
