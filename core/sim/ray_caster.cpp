@@ -389,6 +389,15 @@ struct RayCaster::Impl {
       double t[2];
       hit_children(n, r, t_min, t_max, t);
       const int near = t[1] < t[0] ? 1 : 0, far = 1 - near;
+      // Start fetching what we are about to read: random rays make most node/triangle reads misses.
+      for (int k = 0; k < 2; ++k) {
+        if (t[k] == INFINITY) continue;
+        if (n.count[k] > 0) {
+          __builtin_prefetch(&tris[static_cast<std::size_t>(n.child[k])]);
+        } else {
+          __builtin_prefetch(&nodes[static_cast<std::size_t>(n.child[k])]);
+        }
+      }
       // Leaves first (nearest first): their hits shrink t_max before inner children are entered.
       for (const int k : {near, far}) {
         if (n.count[k] > 0 && t[k] != INFINITY) {
