@@ -3,6 +3,7 @@ include(GoogleTest)
 
 # One executable per folder: tests/<module>/*.cpp -> test_<module>. Tests link the libraries, never app sources.
 haptoscope_test_suite(common DEPS haptoscope_common)
+haptoscope_test_suite(assets DEPS haptoscope_assets)
 haptoscope_test_suite(geometry DEPS haptoscope_geometry)
 haptoscope_test_suite(session DEPS haptoscope_session)
 haptoscope_test_suite(sensor DEPS haptoscope_sensor)

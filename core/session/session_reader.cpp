@@ -363,8 +363,8 @@ class Reader {
       if (*has) return error("ground_truth_object", "more than one row (expected at most one)");
     }
 
-    auto p =
-        prepare("SELECT step, T_world_object FROM ground_truth_poses ORDER BY step", "ground_truth_poses");
+    auto p = prepare("SELECT step, T_world_object, T_world_eef FROM ground_truth_poses ORDER BY step",
+                     "ground_truth_poses");
     if (!p) return p.error();
     for (;;) {
       auto row_has = next(*p, "ground_truth_poses");
@@ -383,7 +383,10 @@ class Reader {
         return error("ground_truth_poses", "more poses than steps (" + std::to_string(steps.size()) + ")");
       auto T = pose(row, 1, detail::step_where(expected, "ground_truth_poses.T_world_object"));
       if (!T) return T.error();
+      auto T_eef = pose(row, 2, detail::step_where(expected, "ground_truth_poses.T_world_eef"));
+      if (!T_eef) return T_eef.error();
       gt.T_world_object.push_back(*T);
+      gt.T_world_eef.push_back(*T_eef);
     }
     if (has_gt && gt.T_world_object.size() != steps.size())
       return error("ground_truth_poses", std::to_string(gt.T_world_object.size()) + " poses for " +

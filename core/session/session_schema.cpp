@@ -65,7 +65,8 @@ CREATE TABLE ground_truth_object(
 ) STRICT;
 CREATE TABLE ground_truth_poses(
   step INTEGER PRIMARY KEY REFERENCES steps(step),
-  T_world_object BLOB NOT NULL CHECK (length(T_world_object) = 128)
+  T_world_object BLOB NOT NULL CHECK (length(T_world_object) = 128),
+  T_world_eef BLOB NOT NULL CHECK (length(T_world_eef) = 128)
 ) STRICT;
 CREATE TABLE results(
   method TEXT NOT NULL,
@@ -123,7 +124,7 @@ constexpr std::array<std::string_view, 6> kImagesColumns = {"step",    "slot",  
                                                             "signals", "T_world_sensor", "joint_angles"};
 constexpr std::array<std::string_view, 4> kFreeSpaceColumns = {"step", "points", "ray_origins", "ray_ends"};
 constexpr std::array<std::string_view, 3> kGtObjectColumns = {"id", "object", "mesh_path"};
-constexpr std::array<std::string_view, 2> kGtPosesColumns = {"step", "T_world_object"};
+constexpr std::array<std::string_view, 3> kGtPosesColumns = {"step", "T_world_object", "T_world_eef"};
 constexpr std::array<std::string_view, 6> kResultsColumns = {"method", "params_hash", "params_json",
                                                              "step",   "payload",     "created_utc"};
 constexpr std::array<std::string_view, 6> kAnnotationsColumns = {"id",        "kind",    "step",

@@ -34,6 +34,8 @@ class SessionWriter {
   // step.index must equal the number of steps appended before (0, 1, 2, ...). The step is checked
   // against the limits and sensors first, so everything written can be read back.
   // Sessions created without ground truth must use the overload without a pose.
+  [[nodiscard]] virtual Status append_step(const Step& step, const GroundTruthStep& truth) = 0;
+  // Ground truth with the true wrist pose taken to be the believed one (no EEF error known).
   [[nodiscard]] virtual Status append_step(const Step& step, const geometry::Pose& T_world_object_true) = 0;
   [[nodiscard]] virtual Status append_step(const Step& step) = 0;
 
@@ -43,6 +45,11 @@ class SessionWriter {
   // Checkpoints the WAL, leaves a single self-contained file (journal_mode=DELETE) and closes it.
   [[nodiscard]] virtual Status close() = 0;
 };
+
+// The true pose of an image's sensor (from the ground-truth wrist pose): T_world_eef_true *
+// T_world_eef_believed^-1 * T_world_sensor_believed. Requires session.has_ground_truth.
+[[nodiscard]] geometry::Pose true_sensor_pose(const Session& session, std::size_t step_index,
+                                              const TactileImage& image);
 
 // Reads a whole session. Every error message names the file, and where relevant the step and field.
 [[nodiscard]] Result<Session> read_session(const std::string& path);

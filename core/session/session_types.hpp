@@ -49,6 +49,13 @@ struct GroundTruth {
   std::string object;                          // object name
   std::string mesh_path;                       // mesh the simulator used (as given on the command line)
   std::vector<geometry::Pose> T_world_object;  // one per step, same order as Session::steps
+  std::vector<geometry::Pose> T_world_eef;     // true wrist pose per step (the believed one has the EEF error)
+};
+
+// What the writer stores as ground truth for one step.
+struct GroundTruthStep {
+  geometry::Pose T_world_object = geometry::Pose::Identity();
+  geometry::Pose T_world_eef = geometry::Pose::Identity();
 };
 
 struct Session {

@@ -64,17 +64,22 @@ class SqliteSessionWriter final : public SessionWriter {
                               "joint_angles) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
     insert_free_ = Statement(
         db_.get(), "INSERT INTO free_space(step, points, ray_origins, ray_ends) VALUES (?1, ?2, ?3, ?4)");
-    insert_gt_ = Statement(db_.get(), "INSERT INTO ground_truth_poses(step, T_world_object) VALUES (?1, ?2)");
+    insert_gt_ = Statement(
+        db_.get(), "INSERT INTO ground_truth_poses(step, T_world_object, T_world_eef) VALUES (?1, ?2, ?3)");
     for (const Statement* s : {&insert_step_, &insert_image_, &insert_free_, &insert_gt_})
       if (!s->valid()) return make_error(path_, "", "cannot prepare insert: " + s->error());
     return ok_status();
   }
 
-  Status append_step(const Step& step, const geometry::Pose& T_world_object_true) override {
+  Status append_step(const Step& step, const GroundTruthStep& truth) override {
     if (!has_gt_)
       return make_error(path_, detail::step_where(step.index, "ground_truth_poses"),
                         "session was created without ground truth; use append_step(step)");
-    return append(step, &T_world_object_true);
+    return append(step, &truth);
+  }
+
+  Status append_step(const Step& step, const geometry::Pose& T_world_object_true) override {
+    return append_step(step, GroundTruthStep{T_world_object_true, step.T_world_eef});
   }
 
   Status append_step(const Step& step) override {
@@ -117,7 +122,7 @@ class SqliteSessionWriter final : public SessionWriter {
     return rc == SQLITE_DONE;
   }
 
-  Status append(const Step& step, const geometry::Pose* T_world_object) {
+  Status append(const Step& step, const GroundTruthStep* truth) {
     if (!db_) return make_error(path_, "", "session writer already closed");
     if (step.index < 0 || static_cast<std::size_t>(step.index) != steps_written_)
       return make_error(path_, detail::step_where(step.index, "steps.step"),
@@ -127,10 +132,14 @@ class SqliteSessionWriter final : public SessionWriter {
       return make_error(path_, "steps",
                         "at most " + std::to_string(detail::kMaxSteps) + " steps per session");
     if (auto p = detail::check_step(step, index_)) return problem_error(path_, *p);
-    if (T_world_object != nullptr)
-      if (auto p = detail::check_pose(*T_world_object,
+    if (truth != nullptr) {
+      if (auto p = detail::check_pose(truth->T_world_object,
                                       detail::step_where(step.index, "ground_truth_poses.T_world_object")))
         return problem_error(path_, *p);
+      if (auto p = detail::check_pose(truth->T_world_eef,
+                                      detail::step_where(step.index, "ground_truth_poses.T_world_eef")))
+        return problem_error(path_, *p);
+    }
 
     if (std::string err = detail::exec(db_.get(), "BEGIN IMMEDIATE"); !err.empty())
       return make_error(path_, detail::step_where(step.index, "append"), "cannot begin transaction: " + err);
@@ -165,10 +174,12 @@ class SqliteSessionWriter final : public SessionWriter {
     insert_free_.bind_blob(4, ends);
     if (!done(insert_free_)) return fail(step, "cannot insert into free_space");
 
-    if (T_world_object != nullptr) {
-      const Bytes gt = detail::encode_pose(*T_world_object);
+    if (truth != nullptr) {
+      const Bytes gt = detail::encode_pose(truth->T_world_object);
+      const Bytes gt_eef = detail::encode_pose(truth->T_world_eef);
       insert_gt_.bind_int64(1, step.index);
       insert_gt_.bind_blob(2, gt);
+      insert_gt_.bind_blob(3, gt_eef);
       if (!done(insert_gt_)) return fail(step, "cannot insert into ground_truth_poses");
     }
 

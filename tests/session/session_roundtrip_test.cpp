@@ -18,13 +18,14 @@ TEST_F(RoundTrip, EveryFieldBitExact) {
   for (int k = 0; k < 6; ++k) {
     steps.push_back(make_step(k, sensors, 500));
     if (k == 5) steps.back().free_space = {};  // an empty free space survives too
-    ASSERT_TRUE((*writer)->append_step(steps.back(), make_object_pose(k)).ok());
+    const GroundTruthStep truth{make_object_pose(k), make_object_pose(k + 100)};  // true wrist != believed
+    ASSERT_TRUE((*writer)->append_step(steps.back(), truth).ok());
   }
   Step empty;
   empty.index = 6;
   empty.action = "";
   steps.push_back(empty);
-  ASSERT_TRUE((*writer)->append_step(steps[6], make_object_pose(6)).ok());
+  ASSERT_TRUE((*writer)->append_step(steps[6], make_object_pose(6)).ok());  // true wrist = believed
   EXPECT_EQ((*writer)->steps_written(), 7u);
   ASSERT_TRUE((*writer)->close().ok());
   EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
@@ -55,6 +56,17 @@ TEST_F(RoundTrip, EveryFieldBitExact) {
   for (int k = 0; k < 7; ++k)
     EXPECT_TRUE(
         bits_equal_pose(s.ground_truth.T_world_object[static_cast<std::size_t>(k)], make_object_pose(k)));
+  ASSERT_EQ(s.ground_truth.T_world_eef.size(), 7u);
+  for (int k = 0; k < 6; ++k)
+    EXPECT_TRUE(
+        bits_equal_pose(s.ground_truth.T_world_eef[static_cast<std::size_t>(k)], make_object_pose(k + 100)));
+  EXPECT_TRUE(bits_equal_pose(s.ground_truth.T_world_eef[6], steps[6].T_world_eef));
+  // The true sensor pose moves the believed one by the wrist error.
+  const TactileImage& image = s.steps[2].images[1];
+  const geometry::Pose T_true = true_sensor_pose(s, 2, image);
+  const geometry::Pose expected =
+      make_object_pose(102) * s.steps[2].T_world_eef.inverse() * image.T_world_sensor;
+  EXPECT_TRUE(T_true.isApprox(expected, 1e-12));
 }
 
 TEST_F(RoundTrip, WithoutGroundTruth) {
