@@ -31,7 +31,8 @@ Result<ParsedArgs> parse_args(const std::vector<std::string>& args, const std::v
     const FlagSpec* spec = nullptr;
     for (const FlagSpec& s : specs)
       if (s.name == name) spec = &s;
-    if (!spec) return Error{command + ": unknown flag --" + name + " (see: haptoscope " + command + " --help)"};
+    if (!spec)
+      return Error{command + ": unknown flag --" + name + " (see: haptoscope " + command + " --help)"};
     if (!spec->takes_value) {
       if (inline_value) return Error{command + ": flag --" + name + " takes no value"};
       parsed.flags[name].push_back("");

@@ -25,8 +25,8 @@ struct ParsedArgs {
   [[nodiscard]] std::optional<std::string> get(const std::string& name) const;
 };
 
-[[nodiscard]] Result<ParsedArgs> parse_args(const std::vector<std::string>& args, const std::vector<FlagSpec>& specs,
-                                            const std::string& command);
+[[nodiscard]] Result<ParsedArgs> parse_args(const std::vector<std::string>& args,
+                                            const std::vector<FlagSpec>& specs, const std::string& command);
 
 [[nodiscard]] std::string usage_of(const std::string& synopsis, const std::vector<FlagSpec>& specs);
 

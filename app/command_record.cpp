@@ -89,7 +89,8 @@ Result<recording::RecordOptions> options_from(const ParsedArgs& a, const std::ve
   }
   if (auto s = a.get("sensor")) {
     sensor::PadKind kind;
-    if (!sensor::parse_pad_kind(*s, kind)) return Error{"--sensor: expected standard or hi-res, got \"" + *s + "\""};
+    if (!sensor::parse_pad_kind(*s, kind))
+      return Error{"--sensor: expected standard or hi-res, got \"" + *s + "\""};
     o.pad_kind = kind;
   }
   if (auto s = a.get("motion-cm")) {
@@ -139,9 +140,8 @@ int run_record(const std::vector<std::string>& args) {
     return 2;
   }
   const bool quiet = parsed->has("quiet");
-  std::printf("recording %s (%s, %s, %d steps, seed %llu) -> %s\n", options->object_name.empty()
-                                                                        ? options->mesh_path.c_str()
-                                                                        : options->object_name.c_str(),
+  std::printf("recording %s (%s, %s, %d steps, seed %llu) -> %s\n",
+              options->object_name.empty() ? options->mesh_path.c_str() : options->object_name.c_str(),
               options->preset.c_str(), recording::to_string(options->strategy), options->steps,
               static_cast<unsigned long long>(options->seed), options->out_path.c_str());
   auto summary = recording::record_session(*options, [&](const recording::StepReport& r) {

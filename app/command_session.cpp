@@ -92,14 +92,22 @@ int info(const std::vector<std::string>& args) {
     j["valid_steps"] = valid;
     j["sensors"] = nlohmann::json::array();
     for (const auto& l : s->sensors)
-      j["sensors"].push_back({{"id", l.id}, {"name", l.name}, {"rows", l.rows}, {"cols", l.cols},
-                              {"pitch_row_m", l.pitch_row}, {"pitch_col_m", l.pitch_col},
-                              {"foam_thickness_m", l.foam_thickness}, {"used_for_contact", l.used_for_contact}});
+      j["sensors"].push_back({{"id", l.id},
+                              {"name", l.name},
+                              {"rows", l.rows},
+                              {"cols", l.cols},
+                              {"pitch_row_m", l.pitch_row},
+                              {"pitch_col_m", l.pitch_col},
+                              {"foam_thickness_m", l.foam_thickness},
+                              {"used_for_contact", l.used_for_contact}});
     j["per_step"] = nlohmann::json::array();
     for (std::size_t i = 0; i < s->steps.size(); ++i) {
       const auto& st = s->steps[i];
-      j["per_step"].push_back({{"step", st.index}, {"valid", st.valid}, {"action", st.action},
-                               {"images", st.images.size()}, {"contact_points", contacts[i]},
+      j["per_step"].push_back({{"step", st.index},
+                               {"valid", st.valid},
+                               {"action", st.action},
+                               {"images", st.images.size()},
+                               {"contact_points", contacts[i]},
                                {"free_space_points", st.free_space.points.size()},
                                {"free_space_rays", st.free_space.ray_origins.size()}});
     }
@@ -108,7 +116,8 @@ int info(const std::vector<std::string>& args) {
       gt["object"] = s->ground_truth.object;
       gt["mesh"] = s->ground_truth.mesh_path;
       gt["T_world_object"] = nlohmann::json::array();
-      for (const auto& T : s->ground_truth.T_world_object) gt["T_world_object"].push_back(geometry::to_row_major(T));
+      for (const auto& T : s->ground_truth.T_world_object)
+        gt["T_world_object"].push_back(geometry::to_row_major(T));
       j["ground_truth"] = gt;
     } else {
       j["ground_truth"] = nullptr;
@@ -116,19 +125,20 @@ int info(const std::vector<std::string>& args) {
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  std::printf("session      %s (format %d, written by Haptoscope %s on %s)\n", s->path.c_str(), s->format_version,
-              m.tool_version.c_str(), m.created_utc.c_str());
-  std::printf("preset       %s%s, strategy %s, seed %llu\n", m.preset.c_str(), m.movable ? " (movable object)" : "",
-              m.strategy.c_str(), static_cast<unsigned long long>(m.seed));
+  std::printf("session      %s (format %d, written by Haptoscope %s on %s)\n", s->path.c_str(),
+              s->format_version, m.tool_version.c_str(), m.created_utc.c_str());
+  std::printf("preset       %s%s, strategy %s, seed %llu\n", m.preset.c_str(),
+              m.movable ? " (movable object)" : "", m.strategy.c_str(),
+              static_cast<unsigned long long>(m.seed));
   std::printf("steps        %zu (%d valid)\n", s->steps.size(), valid);
   std::printf("sensors      %zu x %s pads:", s->sensors.size(), m.sensor_kind.c_str());
   for (const auto& l : s->sensors) std::printf(" %s(%dx%d)", l.name.c_str(), l.rows, l.cols);
   std::printf("\n");
   if (s->has_ground_truth) {
     const auto& T0 = s->ground_truth.T_world_object.front();
-    std::printf("ground truth %s at (%.3f, %.3f, %.3f) m at step 0, mesh %s\n", s->ground_truth.object.c_str(),
-                T0.translation().x(), T0.translation().y(), T0.translation().z(),
-                s->ground_truth.mesh_path.c_str());
+    std::printf("ground truth %s at (%.3f, %.3f, %.3f) m at step 0, mesh %s\n",
+                s->ground_truth.object.c_str(), T0.translation().x(), T0.translation().y(),
+                T0.translation().z(), s->ground_truth.mesh_path.c_str());
   } else {
     std::printf("ground truth none\n");
   }
@@ -144,7 +154,8 @@ int info(const std::vector<std::string>& args) {
 
 int export_cloud(const std::vector<std::string>& args) {
   constexpr const char* synopsis =
-      "haptoscope session export FILE [--step K] [--format ply|pcd] [--frame believed|true] --out FILE [--force]";
+      "haptoscope session export FILE [--step K] [--format ply|pcd] [--frame believed|true] --out FILE "
+      "[--force]";
   auto a = parse_args(args, kExportFlags, "session export");
   if (!a) {
     std::fprintf(stderr, "haptoscope %s\n", a.error().message.c_str());
@@ -217,7 +228,8 @@ int export_cloud(const std::vector<std::string>& args) {
 
 int run_session(const std::vector<std::string>& args) {
   if (args.empty() || (args[0] != "info" && args[0] != "export")) {
-    std::fprintf(stderr, "usage: haptoscope session info FILE [--json] | session export FILE --out FILE ...\n");
+    std::fprintf(stderr,
+                 "usage: haptoscope session info FILE [--json] | session export FILE --out FILE ...\n");
     return 2;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());

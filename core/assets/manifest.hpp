@@ -10,12 +10,12 @@
 namespace haptoscope::assets {
 
 struct AssetEntry {
-  std::string name;            // unique object name, e.g. "hex_nut"
-  std::string file;            // mesh path, resolved against the manifest's folder
-  std::string source;          // where it comes from (e.g. "OpenSCAD, this project")
-  std::string licence;         // e.g. "CC0-1.0"
-  std::string units = "m";     // m | cm | mm: the mesh file's units
-  double fit_max_length = 0.0; // > 0: rescale to this largest side (m)
+  std::string name;             // unique object name, e.g. "hex_nut"
+  std::string file;             // mesh path, resolved against the manifest's folder
+  std::string source;           // where it comes from (e.g. "OpenSCAD, this project")
+  std::string licence;          // e.g. "CC0-1.0"
+  std::string units = "m";      // m | cm | mm: the mesh file's units
+  double fit_max_length = 0.0;  // > 0: rescale to this largest side (m)
   std::vector<std::string> tags;
 };
 

@@ -9,7 +9,7 @@
 
 #include "core/common/rng.hpp"
 #include "core/common/version.hpp"
-#include "core/exploration/random_grasps.hpp"
+#include "core/exploration/random_grasp.hpp"
 #include "core/exploration/widest_unexplored_cone.hpp"
 #include "core/geometry/voxel_grid.hpp"
 #include "core/sensor/sensor_model.hpp"
@@ -64,7 +64,8 @@ Pose random_object_pose(Rng& rng) {
   const double u1 = u(rng), u2 = u(rng), u3 = u(rng);
   const double two_pi = 2.0 * std::numbers::pi;
   const Eigen::Quaterniond q(std::sqrt(u1) * std::cos(two_pi * u3), std::sqrt(1 - u1) * std::sin(two_pi * u2),
-                             std::sqrt(1 - u1) * std::cos(two_pi * u2), std::sqrt(u1) * std::sin(two_pi * u3));
+                             std::sqrt(1 - u1) * std::cos(two_pi * u2),
+                             std::sqrt(u1) * std::sin(two_pi * u3));
   std::uniform_real_distribution<double> offset(-0.02, 0.02);
   Pose T = Pose::Identity();
   T.linear() = q.normalized().toRotationMatrix();
@@ -75,7 +76,8 @@ Pose random_object_pose(Rng& rng) {
 // Wrist pose looking along -approach_from (z axis = approach direction) at `start`, with a roll.
 Pose wrist_pose(const Vec3& start, const Vec3& approach_dir, double roll) {
   Pose T = Pose::Identity();
-  T.linear() = geometry::frame_with_z_axis(approach_dir) * Eigen::AngleAxisd(roll, Vec3::UnitZ()).toRotationMatrix();
+  T.linear() =
+      geometry::frame_with_z_axis(approach_dir) * Eigen::AngleAxisd(roll, Vec3::UnitZ()).toRotationMatrix();
   T.translation() = start;
   return T;
 }
@@ -113,7 +115,7 @@ class Explorer {
       : strategy_(strategy), options_(options), gripper_(gripper) {}
 
   struct Placement {
-    Pose T_world_eef;     // wrist pose for CloseFingers
+    Pose T_world_eef;  // wrist pose for CloseFingers
     bool touched = false;
     double base_rotation = 0.0;
     std::string action;
@@ -212,7 +214,8 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
 
   const std::uint64_t seed = options.seed;
   sim::Mesh object = loaded->mesh;
-  if (preset->corroded) object = sim::corrode(object, sim::CorrosionParams{}, derive_seed(seed, kCorrosion, 0));
+  if (preset->corroded)
+    object = sim::corrode(object, sim::CorrosionParams{}, derive_seed(seed, kCorrosion, 0));
 
   const sensor::PadKind pad_kind = options.pad_kind.value_or(preset->default_pad);
   const sim::Gripper gripper(pad_kind);
@@ -238,8 +241,9 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
   metadata.seed = seed;
   metadata.preset = preset->name;
   metadata.strategy = to_string(options.strategy);
-  const std::string object_name =
-      options.object_name.empty() ? std::filesystem::path(options.mesh_path).stem().string() : options.object_name;
+  const std::string object_name = options.object_name.empty()
+                                      ? std::filesystem::path(options.mesh_path).stem().string()
+                                      : options.object_name;
   metadata.object = object_name;
   metadata.sensor_kind = sensor::to_string(pad_kind);
   metadata.movable = preset->movable;
@@ -275,6 +279,7 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
     start.base_rotation = placement.base_rotation;
     Rng sensel_rng(derive_seed(seed, kSensel, static_cast<std::uint64_t>(t)));
     sim::CloseFingersOptions close_options;
+    close_options.target_compression = 0.75;  // press to just below the signal peak (Fig. 3.4)
     // Tactile Images are recorded when CloseFingers completes (§3.6).
     sim::GraspOutcome grasp = sim::close_fingers(gripper, start, *caster, placement.T_world_eef,
                                                  preset->sensel_noise, close_options, sensel_rng);
@@ -306,20 +311,22 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
     for (const Eigen::Vector3f& p : grasp.swept_free_eef) step.free_space.points.push_back(T_believed_f * p);
 
     step.valid = preset->movable ? contacts > kMovableMinContacts : contacts > 0;
-    if (Status appended = (*writer)->append_step(step, T_world_object); !appended) return appended.error();
+    const session::GroundTruthStep truth{T_world_object, placement.T_world_eef};
+    if (Status appended = (*writer)->append_step(step, truth); !appended) return appended.error();
 
     believed_cloud = geometry::voxel_grid_filter(believed_cloud, kCumulativeLeaf);
     summary.steps += 1;
     summary.valid_steps += step.valid ? 1 : 0;
     summary.contact_points += contacts;
     if (progress)
-      progress(StepReport{t, options.steps, step.valid, contacts, static_cast<int>(step.free_space.points.size()),
-                          step.action});
+      progress(StepReport{t, options.steps, step.valid, contacts,
+                          static_cast<int>(step.free_space.points.size()), step.action});
 
     // Movable objects move between steps, but not after an invalid step (METHOD.md §7, §10).
     if (preset->movable && step.valid) {
       Rng motion_rng(derive_seed(seed, kObjectMotion, static_cast<std::uint64_t>(t)));
-      const Pose motion = sim::sample_object_motion(options.motion_sigma_t, preset->motion_sigma_r, motion_rng);
+      const Pose motion =
+          sim::sample_object_motion(options.motion_sigma_t, preset->motion_sigma_r, motion_rng);
       Pose moved = Pose::Identity();
       moved.linear() = motion.linear() * T_world_object.linear();
       moved.translation() = T_world_object.translation() + motion.translation();

@@ -20,21 +20,21 @@ enum class Strategy { random_grasps, wuc };
 [[nodiscard]] const char* to_string(Strategy strategy);
 
 struct RecordOptions {
-  std::string mesh_path;                 // object mesh (already resolved from --object NAME)
-  sim::MeshLoadOptions mesh_options;     // units and optional rescale
-  std::string object_name;               // ground-truth name; defaults to the mesh file's stem
-  std::string preset = "ground";         // ground | underwater | deep-sea | movable | corroded
+  std::string mesh_path;              // object mesh (already resolved from --object NAME)
+  sim::MeshLoadOptions mesh_options;  // units and optional rescale
+  std::string object_name;            // ground-truth name; defaults to the mesh file's stem
+  std::string preset = "ground";      // ground | underwater | deep-sea | movable | corroded
   Strategy strategy = Strategy::wuc;
-  int steps = 20;                        // exploration steps (Tactile Image sets) to record
+  int steps = 20;                           // exploration steps (Tactile Image sets) to record
   std::optional<sensor::PadKind> pad_kind;  // default: the preset's (hi-res for movable)
-  double motion_sigma_t = 0.01;          // movable: N(0, sigma_t) per axis per step (m)
+  double motion_sigma_t = 0.01;             // movable: N(0, sigma_t) per axis per step (m)
   std::uint64_t seed = 1;
   std::optional<geometry::Pose> T_world_object;  // initial object pose; random when empty
-  double s_objmax = 0.20;                // largest expected object size (m), Eq 3.4 / WUC sphere
-  int rotations_per_placement = 3;       // WUC fine exploration: Rotate-and-Touch grasps per wrist pose
+  double s_objmax = 0.20;                        // largest expected object size (m), Eq 3.4 / WUC sphere
+  int rotations_per_placement = 3;  // WUC fine exploration: Rotate-and-Touch grasps per wrist pose
   std::string out_path;
   bool overwrite = false;
-  std::string notes;                     // stored in the metadata (the command line, for example)
+  std::string notes;  // stored in the metadata (the command line, for example)
 };
 
 struct StepReport {
@@ -55,6 +55,7 @@ struct RecordSummary {
 
 using ProgressFn = std::function<void(const StepReport&)>;
 
-[[nodiscard]] Result<RecordSummary> record_session(const RecordOptions& options, const ProgressFn& progress = {});
+[[nodiscard]] Result<RecordSummary> record_session(const RecordOptions& options,
+                                                   const ProgressFn& progress = {});
 
 }  // namespace haptoscope::recording

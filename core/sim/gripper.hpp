@@ -24,7 +24,7 @@ struct GripperGeometry {
   double distal_length = 0.070;
   double link_width = 0.034;                         // across the link (m); pads are 30 mm wide
   double link_thickness = 0.016;                     // behind the pad's foam base (m)
-  double proximal_min = -0.35, proximal_max = 1.50;  // joint limits (rad); 0 = link along +z
+  double proximal_min = -0.70, proximal_max = 1.50;  // joint limits (rad); 0 = link along +z
   double distal_min = 0.0, distal_max = 1.40;
   double base_rotation_max = 1.05;  // coupled base joints rotate in [-max, max] (rad)
 };
@@ -32,7 +32,7 @@ struct GripperGeometry {
 // Joint angles: base_rotation couples fingers 0 and 1; per finger proximal and distal flexion.
 struct GripperState {
   double base_rotation = 0.0;
-  std::array<double, 3> proximal{{-0.2, -0.2, -0.2}};  // open
+  std::array<double, 3> proximal{{-0.6, -0.6, -0.6}};  // open wide: objects up to s_objmax fit between
   std::array<double, 3> distal{{0.0, 0.0, 0.0}};
 };
 

@@ -16,14 +16,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct CommandRun {
   int exit_code = -1;
   std::string output;  // stdout and stderr
 };
 
-Run run(const std::string& args) {
+CommandRun run(const std::string& args) {
   const std::string cmd = std::string(HAPTOSCOPE_EXE) + " " + args + " 2>&1";
-  Run r;
+  CommandRun r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf{};
@@ -56,7 +56,7 @@ class CliTest : public ::testing::Test {
 };
 
 TEST_F(CliTest, UnknownCommandAndFlagAreRejected) {
-  Run r = run("frobnicate");
+  CommandRun r = run("frobnicate");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("unknown command"), std::string::npos) << r.output;
   r = run("record --mesh " + mesh_ + " --preset ground --out " + path("a.hsession") + " --bogus 3");
@@ -66,20 +66,21 @@ TEST_F(CliTest, UnknownCommandAndFlagAreRejected) {
 }
 
 TEST_F(CliTest, UnknownPresetNamesTheValidOnes) {
-  Run r = run("record --mesh " + mesh_ + " --units mm --preset lunar --steps 1 --out " + path("a.hsession"));
+  CommandRun r =
+      run("record --mesh " + mesh_ + " --units mm --preset lunar --steps 1 --out " + path("a.hsession"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("lunar"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("underwater"), std::string::npos) << r.output;
 }
 
 TEST_F(CliTest, MissingMeshIsNamed) {
-  Run r = run("record --mesh " + path("nope.stl") + " --preset ground --out " + path("a.hsession"));
+  CommandRun r = run("record --mesh " + path("nope.stl") + " --preset ground --out " + path("a.hsession"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("nope.stl"), std::string::npos) << r.output;
 }
 
 TEST_F(CliTest, BadNumbersAreRejected) {
-  Run r = run("record --mesh " + mesh_ + " --preset ground --steps many --out " + path("a.hsession"));
+  CommandRun r = run("record --mesh " + mesh_ + " --preset ground --steps many --out " + path("a.hsession"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("--steps"), std::string::npos) << r.output;
   r = run("record --mesh " + mesh_ + " --preset ground --pose 1,2,3 --out " + path("a.hsession"));
@@ -88,14 +89,16 @@ TEST_F(CliTest, BadNumbersAreRejected) {
 }
 
 TEST_F(CliTest, UnwritableOutputFails) {
-  Run r = run("record --mesh " + mesh_ + " --units mm --preset ground --steps 1 --out /proc/nope/a.hsession");
+  CommandRun r =
+      run("record --mesh " + mesh_ + " --units mm --preset ground --steps 1 --out /proc/nope/a.hsession");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("/proc/nope/a.hsession"), std::string::npos) << r.output;
 }
 
 TEST_F(CliTest, RecordInfoExportRoundTrip) {
   const std::string out = path("cube.hsession");
-  Run r = run("record --mesh " + mesh_ + " --units mm --preset ground --strategy wuc --steps 3 --seed 5 --out " + out);
+  CommandRun r = run("record --mesh " + mesh_ +
+                     " --units mm --preset ground --strategy wuc --steps 3 --seed 5 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("step   3/3"), std::string::npos) << r.output;
 
@@ -140,8 +143,8 @@ TEST_F(CliTest, RecordInfoExportRoundTrip) {
 
 TEST_F(CliTest, TrueFrameExportLiesOnTheObject) {
   const std::string out = path("cube.hsession");
-  Run r = run("record --mesh " + mesh_ + " --units mm --preset underwater --steps 4 --seed 3 --pose 0,0,0,0,0,0 --out " +
-              out);
+  CommandRun r = run("record --mesh " + mesh_ +
+                     " --units mm --preset underwater --steps 4 --seed 3 --pose 0,0,0,0,0,0 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string pcd = path("true.pcd");
   r = run("session export " + out + " --frame true --out " + pcd);

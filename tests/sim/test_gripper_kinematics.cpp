@@ -57,10 +57,13 @@ TEST(GripperKinematics, OpenGripperPadsFaceTheGraspInterior) {
     const Eigen::Vector3d n = T.linear().col(2);
     Eigen::Vector3d to_axis = -T.translation();
     to_axis.z() = 0.0;
-    EXPECT_GT(n.dot(to_axis.normalized()), 0.9) << "pad " << id;  // inward-ish (tilted by the open angle)
-    EXPECT_GT(T.translation().z(), 0.0) << "pad " << id;          // in front of the palm
+    // Inward, tilted outwards by exactly the open angle (distal joints are straight when open).
+    const double tilt = std::cos(open.proximal[static_cast<std::size_t>(id / 2)] +
+                                 open.distal[static_cast<std::size_t>(id / 2)]);
+    EXPECT_NEAR(n.dot(to_axis.normalized()), tilt, 1e-9) << "pad " << id;
+    EXPECT_GT(T.translation().z(), 0.0) << "pad " << id;  // in front of the palm
     // Pad x runs along the link towards the fingertip (away from the palm when open).
-    EXPECT_GT(T.linear().col(0).z(), 0.9) << "pad " << id;
+    EXPECT_NEAR(T.linear().col(0).z(), tilt, 1e-9) << "pad " << id;
   }
   // Distal pads sit beyond the proximal pads.
   for (int f = 0; f < 3; ++f)

@@ -1,0 +1,1 @@
+haptoscope_bench(record_session DEPS haptoscope_recording haptoscope_assets)
