@@ -29,6 +29,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SQLite3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(nanoflann REQUIRED)  # header-only k-d tree, private to geometry
 
 add_subdirectory(core)
 add_subdirectory(app)

@@ -1,0 +1,43 @@
+#pragma once
+// k-d tree over 3-D points (nanoflann, kept out of this header) with exact nearest / k-nearest /
+// radius queries. Queries are const and thread-safe; results are sorted by (distance, index) so
+// ties come out in a deterministic order.
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "core/geometry/pose.hpp"
+
+namespace haptoscope::geometry {
+
+struct Neighbour {
+  int index = -1;         // into the cloud the tree was built on
+  double distance = 0.0;  // Euclidean (not squared)
+};
+
+class KdTree {
+ public:
+  KdTree();                       // empty tree
+  explicit KdTree(Cloud points);  // takes ownership of the points
+  ~KdTree();
+  KdTree(KdTree&&) noexcept;
+  KdTree& operator=(KdTree&&) noexcept;
+
+  [[nodiscard]] const Cloud& points() const;
+  [[nodiscard]] std::size_t size() const { return points().size(); }
+  [[nodiscard]] bool empty() const { return points().empty(); }
+
+  // Nearest point; {-1, +infinity} on an empty tree.
+  [[nodiscard]] Neighbour nearest(const Vec3& query) const;
+  // min(k, size()) nearest points sorted by distance; empty for k <= 0 or an empty tree.
+  [[nodiscard]] std::vector<Neighbour> k_nearest(const Vec3& query, int k) const;
+  // All points with distance <= radius, sorted by distance; empty for radius < 0 or an empty tree.
+  [[nodiscard]] std::vector<Neighbour> within_radius(const Vec3& query, double radius) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace haptoscope::geometry
