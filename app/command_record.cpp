@@ -60,6 +60,9 @@ Result<recording::RecordOptions> options_from(const ParsedArgs& a, const std::ve
     if (!entry) return entry.error();
     o.mesh_path = entry->file;
     o.object_name = entry->name;
+    // Stored relative to the assets folder's parent (the source tree), so sessions travel.
+    const auto base = std::filesystem::path(manifest_path).parent_path().parent_path();
+    o.recorded_mesh_path = std::filesystem::relative(entry->file, base).generic_string();
     if (!sim::parse_units(entry->units, o.mesh_options.units))
       return Error{manifest_path + ": " + entry->name + ": bad units"};
     o.mesh_options.fit_max_length = entry->fit_max_length;

@@ -42,7 +42,9 @@ enum Purpose : std::uint64_t {
 
 constexpr double kCumulativeLeaf = 0.002;  // believed cloud kept for WUC only (m)
 constexpr int kMovableMinContacts = 40;    // METHOD.md §7: valid only with > 40 contact points
-constexpr int kSingleContactPadId = 5;     // middle finger (2), distal link (1): id = 2 * finger + link
+constexpr int kSingleContactPadId = 5;
+constexpr double kSensingRetreat = 0.03;  // single-pad presets: back-off after the first touch (m)     //
+                                          // middle finger (2), distal link (1): id = 2 * finger + link
 
 sim::Mesh transform_mesh(const sim::Mesh& mesh, const Pose& T) {
   sim::Mesh out = mesh;
@@ -111,8 +113,9 @@ Status validate(const RecordOptions& o) {
 // The exploration strategy's wrist placements (true poses: the simulated robot moves in the true world).
 class Explorer {
  public:
-  Explorer(Strategy strategy, const RecordOptions& options, const sim::Gripper& gripper)
-      : strategy_(strategy), options_(options), gripper_(gripper) {}
+  Explorer(Strategy strategy, const RecordOptions& options, const sim::Gripper& gripper,
+           double sensing_retreat)
+      : strategy_(strategy), options_(options), gripper_(gripper), sensing_retreat_(sensing_retreat) {}
 
   struct Placement {
     Pose T_world_eef;  // wrist pose for CloseFingers
@@ -163,6 +166,9 @@ class Explorer {
     p.base_rotation = base_rotation;
     if (auto touch = sim::approach_until_contact(gripper_, open, caster, start, max_travel)) {
       p.T_world_eef = *touch;
+      // With a single sensing pad on the distal link, back off a little so that the fingertips rather
+      // than the palm and proximal links close on the object (chosen by trial over the object set).
+      p.T_world_eef.translation() -= touch->linear().col(2) * sensing_retreat_;
       p.touched = true;
       p.action = action;
     } else {
@@ -177,6 +183,7 @@ class Explorer {
   Strategy strategy_;
   const RecordOptions& options_;
   const sim::Gripper& gripper_;
+  double sensing_retreat_;  // m back along the approach after the first touch
   std::optional<Placement> placement_;
   int rotation_index_ = 0;
 };
@@ -186,6 +193,18 @@ int count_contacts(const sensor::TactileImage& image, const sensor::SensorLayout
   for (int j = 0; j < layout.rows * layout.cols; ++j)
     if (sensor::calibrated_signal(layout, image, j) > threshold * layout.e_max) ++n;
   return n;
+}
+
+// Compression per sensel as the robot infers it (Eq 3.1: c = e / e_max on the rising part), 0 where
+// the signal is under the contact threshold.
+std::vector<double> measured_compressions(const sensor::TactileImage& image,
+                                          const sensor::SensorLayout& layout, double threshold) {
+  std::vector<double> c(static_cast<std::size_t>(layout.rows * layout.cols), 0.0);
+  for (int j = 0; j < layout.rows * layout.cols; ++j) {
+    const double e = sensor::calibrated_signal(layout, image, j);
+    if (e > threshold * layout.e_max) c[static_cast<std::size_t>(j)] = std::min(1.0, e / layout.e_max);
+  }
+  return c;
 }
 
 }  // namespace
@@ -249,8 +268,10 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
   metadata.movable = preset->movable;
   metadata.notes = options.notes;
 
+  const std::string& gt_mesh =
+      options.recorded_mesh_path.empty() ? options.mesh_path : options.recorded_mesh_path;
   auto writer = session::SessionWriter::create(options.out_path, metadata, recorded_layouts, object_name,
-                                               options.mesh_path, options.overwrite);
+                                               gt_mesh, options.overwrite);
   if (!writer) return writer.error();
 
   Pose T_world_object = options.T_world_object.value_or(Pose::Identity());
@@ -260,7 +281,7 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
   }
 
   const sensor::SensorModelParams sensor_model;
-  Explorer explorer(options.strategy, options, gripper);
+  Explorer explorer(options.strategy, options, gripper, preset->single_contact_pad ? kSensingRetreat : 0.0);
   Cloud believed_cloud;
   RecordSummary summary;
   std::unique_ptr<sim::RayCaster> caster;
@@ -304,6 +325,14 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
       contacts += count_contacts(image, layout, sensor_model.contact_threshold);
       const Cloud points = sensor::contact_points_world(image, layout, sensor_model);
       believed_cloud.insert(believed_cloud.end(), points.begin(), points.end());
+      if (preset->single_contact_pad) {
+        // Single-sensor free space (§8.6): rays behind every sensel's base, and through the foam of
+        // the sensels the robot saw no contact on (from the measurement, not the simulation).
+        sim::sensel_free_rays(layout, image.T_world_sensor,
+                              measured_compressions(image, layout, sensor_model.contact_threshold),
+                              gripper.geometry().link_thickness, step.free_space.ray_origins,
+                              step.free_space.ray_ends);
+      }
       step.images.push_back(std::move(image));
     }
     const Eigen::Isometry3f T_believed_f = T_world_eef_believed.cast<float>();

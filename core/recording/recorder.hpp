@@ -22,6 +22,7 @@ enum class Strategy { random_grasps, wuc };
 struct RecordOptions {
   std::string mesh_path;              // object mesh (already resolved from --object NAME)
   sim::MeshLoadOptions mesh_options;  // units and optional rescale
+  std::string recorded_mesh_path;     // mesh path stored with the ground truth (default: mesh_path)
   std::string object_name;            // ground-truth name; defaults to the mesh file's stem
   std::string preset = "ground";      // ground | underwater | deep-sea | movable | corroded
   Strategy strategy = Strategy::wuc;
