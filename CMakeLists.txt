@@ -28,6 +28,7 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SQLite3 REQUIRED)
 find_package(assimp REQUIRED)
+find_package(embree 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(nanoflann REQUIRED)  # header-only k-d tree, private to geometry
 

@@ -1,5 +1,5 @@
 #pragma once
-// Ray casting against a triangle mesh through a bounding-volume hierarchy.
+// Ray casting against a triangle mesh (Embree 3 BVH, hits refined in double; see ray_caster.cpp).
 
 #include <Eigen/Core>
 #include <limits>
@@ -12,15 +12,16 @@
 namespace haptoscope::sim {
 
 struct RayHit {
-  double t = 0.0;                 // distance along the (unit) direction
+  double t = 0.0;  // distance along the (unit) direction
   int triangle = -1;
-  Eigen::Vector3d point;          // hit point
-  Eigen::Vector3d normal;         // geometric normal of the hit triangle, unit, as wound
+  Eigen::Vector3d point;   // hit point
+  Eigen::Vector3d normal;  // geometric normal of the hit triangle, unit, as wound
 };
 
 class RayCaster {
  public:
-  // Builds the BVH over the mesh (the mesh is copied).
+  // Builds the BVH over the mesh (the mesh is copied; degenerate triangles are never hit). Const
+  // queries may run concurrently from any number of threads.
   explicit RayCaster(const Mesh& mesh);
   ~RayCaster();
   RayCaster(RayCaster&&) noexcept;
