@@ -2,6 +2,7 @@
 add_subdirectory(common)
 add_subdirectory(assets)
 add_subdirectory(geometry)
+add_subdirectory(features)
 add_subdirectory(session)
 add_subdirectory(sensor)
 add_subdirectory(sim)
@@ -10,5 +11,5 @@ add_subdirectory(recording)
 
 add_library(haptoscope_core INTERFACE)
 target_link_libraries(haptoscope_core INTERFACE
-  haptoscope_common haptoscope_assets haptoscope_geometry haptoscope_session haptoscope_sensor haptoscope_sim
+  haptoscope_common haptoscope_assets haptoscope_geometry haptoscope_features haptoscope_session haptoscope_sensor haptoscope_sim
   haptoscope_exploration haptoscope_recording)
