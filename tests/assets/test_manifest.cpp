@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <set>
 
 #include "core/assets/manifest.hpp"
 
@@ -81,6 +83,63 @@ TEST(DefaultManifest, ListsTheProjectObjects) {
     for (const auto& o : m->objects) found = found || o.name == name;
     EXPECT_TRUE(found) << name;
   }
+}
+
+// Every object of the shipped manifests: unique name, a source and licence, units the loader knows,
+// a file that exists. Committed meshes (assets/meshes) must always exist; meshes generated from
+// OpenSCAD sources are checked once scripts/build-assets has run (skipped on a tree without any).
+void check_shipped_manifest(const std::string& path, std::size_t min_objects, double max_fit_length) {
+  auto m = load_manifest(path);
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_GE(m->objects.size(), min_objects) << path;
+  const fs::path generated = fs::path(path).parent_path() / "generated";
+  const bool built = fs::is_directory(generated) && !fs::is_empty(generated);
+  std::set<std::string> names;
+  int skipped = 0;
+  for (const auto& o : m->objects) {
+    EXPECT_TRUE(names.insert(o.name).second) << "duplicate name " << o.name;
+    EXPECT_FALSE(o.source.empty()) << o.name << ": no source";
+    EXPECT_FALSE(o.licence.empty()) << o.name << ": no licence";
+    EXPECT_TRUE(o.units == "mm" || o.units == "cm") << o.name << ": units " << o.units;
+    EXPECT_LE(o.fit_max_length, max_fit_length) << o.name;
+    const bool is_generated = fs::path(o.file).parent_path() == generated;
+    if (is_generated && !built) {
+      ++skipped;
+      continue;
+    }
+    auto found = find_object(*m, o.name);
+    EXPECT_TRUE(found.ok()) << (found.ok() ? "" : found.error().message);
+  }
+  if (skipped > 0) std::cout << "[ note ] " << skipped << " generated meshes not checked: run scripts/build-assets\n";
+}
+
+TEST(DefaultManifest, EveryObjectResolvesToAFile) {
+  // The default set: >= 45 graspable objects, none rescaled beyond s_objmax = 0.20 m.
+  check_shipped_manifest(haptoscope::assets::default_manifest_path(), 45, 0.20);
+}
+
+TEST(DefaultManifest, ContainsTheThesisExperimentObjects) {
+  auto m = load_manifest(haptoscope::assets::default_manifest_path());
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  for (const char* name : {"pitcher", "cuboid", "hex_nut", "sphere_r5", "teapot", "beer_bottle", "martini_glass",
+                           "ice_cream_glass", "cylinder_r3_h10"}) {
+    bool found = false;
+    for (const auto& o : m->objects) found = found || o.name == name;
+    EXPECT_TRUE(found) << name;
+  }
+}
+
+TEST(FeatureStudyManifest, HasTheNinePrimitives) {
+  const std::string path =
+      (fs::path(haptoscope::assets::default_manifest_path()).parent_path() / "feature_study_manifest.json").string();
+  check_shipped_manifest(path, 9, 0.0);
+  auto m = load_manifest(path);
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  std::vector<std::string> names;
+  for (const auto& o : m->objects) names.push_back(o.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"cube_5cm", "cube_10cm", "cylinder_r3_h5", "cylinder_r5_h5",
+                                             "cylinder_r10_h5", "sphere_r3", "sphere_r5", "sphere_r10",
+                                             "sphere_r15"}));
 }
 
 }  // namespace

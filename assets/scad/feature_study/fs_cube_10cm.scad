@@ -1,0 +1,2 @@
+// Feature study (thesis §4.1): cube, 10 cm side. Units: mm.
+cube(100, center = true);
