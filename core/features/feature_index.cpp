@@ -74,14 +74,22 @@ std::vector<FeatureMatch> FeatureIndex::nearest(const Fpfh& query, int w) const 
     block_distances(impl_->blocks.data() + b * kBlock * kFpfhSize, query, dist.data() + b * kBlock);
   }
 
-  // Selection of the k smallest by (distance, index), then sort them.
-  order.resize(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  // Selection: the k-th smallest distance t (nth_element on a copy of the floats), then every index
+  // with distance < t plus those == t in index order up to k; sort them by (distance, index).
+  thread_local std::vector<float> scratch;
+  scratch.assign(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(n));
+  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k - 1), scratch.end());
+  const float t = scratch[k - 1];
+  order.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (dist[i] < t) order.push_back(static_cast<std::uint32_t>(i));
+  }
+  for (std::size_t i = 0; i < n && order.size() < k; ++i) {
+    if (dist[i] == t) order.push_back(static_cast<std::uint32_t>(i));
+  }
   const float* dd = dist.data();
-  auto less = [dd](std::uint32_t a, std::uint32_t b) { return dd[a] < dd[b] || (dd[a] == dd[b] && a < b); };
-  if (k < n)
-    std::nth_element(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(), less);
-  std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), less);
+  std::sort(order.begin(), order.end(),
+            [dd](std::uint32_t a, std::uint32_t b) { return dd[a] < dd[b] || (dd[a] == dd[b] && a < b); });
 
   std::vector<FeatureMatch> out(k);
   for (std::size_t i = 0; i < k; ++i) out[i] = {impl_->refs[order[i]], std::sqrt(dist[order[i]])};

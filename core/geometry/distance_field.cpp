@@ -53,10 +53,17 @@ DistanceField::DistanceField(const KdTree& tree, const DistanceFieldParams& para
   auto work = [&] {
     for (int z = next_slice++; z < dims_.z(); z = next_slice++) {
       std::uint16_t* out = values_.data() + slice * static_cast<std::size_t>(z);
+      // Each query is seeded with the previous node's nearest point (exact either way, see KdTree):
+      // the seed is at most one cell farther than the answer, so the search is bounded from the start.
+      int row_hint = -1;
       for (int y = 0; y < dims_.y(); ++y) {
+        int hint = row_hint;
         for (int x = 0; x < dims_.x(); ++x) {
           const Vec3 node = origin_ + params_.resolution * Eigen::Vector3d(x, y, z);
-          *out++ = quantise(tree.nearest(node).distance, params_.max_distance);
+          const Neighbour n = tree.nearest(node, hint);
+          hint = n.index;
+          if (x == 0) row_hint = n.index;
+          *out++ = quantise(n.distance, params_.max_distance);
         }
       }
     }

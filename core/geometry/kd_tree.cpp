@@ -48,6 +48,28 @@ class RadiusCollector {
   std::vector<Neighbour> found_;  // distance holds the squared distance until finish()
 };
 
+// Single nearest neighbour starting from a known candidate (its squared distance bounds the search).
+class SeededNearest {
+ public:
+  SeededNearest(std::size_t index, double dist_sq) : index_(index), dist_sq_(dist_sq) {}
+  void init() {}
+  [[nodiscard]] std::size_t size() const { return 1; }
+  [[nodiscard]] bool full() const { return true; }
+  bool addPoint(double dist_sq, std::size_t index) {
+    if (dist_sq < dist_sq_) {
+      dist_sq_ = dist_sq;
+      index_ = index;
+    }
+    return true;
+  }
+  [[nodiscard]] double worstDist() const { return dist_sq_; }
+  [[nodiscard]] std::size_t index() const { return index_; }
+
+ private:
+  std::size_t index_;
+  double dist_sq_;
+};
+
 void sort_and_take_roots(std::vector<Neighbour>& v) {
   std::sort(v.begin(), v.end(), [](const Neighbour& a, const Neighbour& b) {
     return a.distance < b.distance || (a.distance == b.distance && a.index < b.index);
@@ -99,6 +121,16 @@ Neighbour KdTree::nearest(const Vec3& query) const {
   result.init(&index, &dist_sq);
   find(*impl_->tree, result, query);
   return {static_cast<int>(index), std::sqrt(dist_sq)};
+}
+
+Neighbour KdTree::nearest(const Vec3& query, int hint) const {
+  if (!impl_ || !impl_->tree || hint < 0 || static_cast<std::size_t>(hint) >= impl_->points.size()) {
+    return nearest(query);
+  }
+  const std::size_t h = static_cast<std::size_t>(hint);
+  SeededNearest result(h, (impl_->points[h] - query).squaredNorm());
+  find(*impl_->tree, result, query);
+  return {static_cast<int>(result.index()), std::sqrt(result.worstDist())};
 }
 
 std::vector<Neighbour> KdTree::k_nearest(const Vec3& query, int k) const {

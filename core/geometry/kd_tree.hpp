@@ -30,6 +30,11 @@ class KdTree {
 
   // Nearest point; {-1, +infinity} on an empty tree.
   [[nodiscard]] Neighbour nearest(const Vec3& query) const;
+  // Exact nearest point, seeded with a candidate (e.g. the answer for a nearby query): its distance
+  // bounds the search from the start, which is much faster for queries far from the cloud. The
+  // distance is the same as nearest()'s; among equidistant points the hint wins. An out-of-range
+  // hint falls back to nearest().
+  [[nodiscard]] Neighbour nearest(const Vec3& query, int hint) const;
   // min(k, size()) nearest points sorted by distance; empty for k <= 0 or an empty tree.
   [[nodiscard]] std::vector<Neighbour> k_nearest(const Vec3& query, int k) const;
   // All points with distance <= radius, sorted by distance; empty for radius < 0 or an empty tree.

@@ -67,6 +67,25 @@ TEST_P(KdTreeVsBruteForce, NearestKNearestAndRadiusMatch) {
 
 INSTANTIATE_TEST_SUITE_P(CloudSizes, KdTreeVsBruteForce, ::testing::Values(1, 13, 1000, 20000));
 
+TEST(KdTree, SeededNearestIsExact) {
+  const Cloud cloud = random_cloud(5000, 11);
+  const KdTree tree(cloud);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);  // mostly far from the cloud
+  std::uniform_int_distribution<int> any(0, 4999);
+  for (int q = 0; q < 1000; ++q) {
+    const Vec3 query(u(rng), u(rng), u(rng));
+    const Neighbour exact = brute_sorted(cloud, query)[0];
+    const Neighbour seeded = tree.nearest(query, any(rng));
+    EXPECT_EQ(seeded.index, exact.index);
+    EXPECT_NEAR(seeded.distance, exact.distance, 1e-12);
+  }
+  EXPECT_EQ(tree.nearest(Vec3::Zero(), -1).index,
+            tree.nearest(Vec3::Zero()).index);  // bad hint: plain search
+  EXPECT_EQ(tree.nearest(Vec3::Zero(), 5000).index, tree.nearest(Vec3::Zero()).index);
+  EXPECT_EQ(KdTree().nearest(Vec3::Zero(), 0).index, -1);
+}
+
 TEST(KdTree, EmptyTree) {
   const KdTree tree;
   EXPECT_TRUE(tree.empty());
