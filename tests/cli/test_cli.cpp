@@ -171,3 +171,24 @@ TEST_F(CliTest, TrueFrameExportLiesOnTheObject) {
 }
 
 }  // namespace
+
+namespace {
+
+// The committed example sessions must stay readable by this build (sessions/README.md).
+TEST(ExampleSessions, OpenAndSummarise) {
+  int found = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(HAPTOSCOPE_SOURCE_DIR) / "sessions")) {
+    if (entry.path().extension() != ".hsession") continue;
+    ++found;
+    auto s = haptoscope::session::read_session(entry.path().string());
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    EXPECT_GE(s->steps.size(), 10u) << entry.path();
+    EXPECT_TRUE(s->has_ground_truth) << entry.path();
+    EXPECT_LT(fs::file_size(entry.path()), 2u * 1024 * 1024) << entry.path();
+    CommandRun r = run("session info " + entry.path().string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+  }
+  EXPECT_GE(found, 3);
+}
+
+}  // namespace
