@@ -18,6 +18,8 @@ constexpr const char* kUsage =
     "  record           record a simulated exploration session (--help for flags)\n"
     "  session info     summarise a session file\n"
     "  session export   write the cumulative contact cloud of a step as PLY or PCD\n"
+    "  db build         build or update an object database from meshes / a manifest\n"
+    "  db info          summarise an object database (--json)\n"
     "  --version        print the version\n";
 
 }  // namespace
@@ -36,6 +38,7 @@ int main(int argc, char** argv) {
   }
   if (command == "record") return haptoscope::app::run_record(rest);
   if (command == "session") return haptoscope::app::run_session(rest);
+  if (command == "db") return haptoscope::app::run_db(rest);
   std::fprintf(stderr, "haptoscope: unknown command \"%s\" (see: haptoscope --help)\n", command.c_str());
   return 2;
 }

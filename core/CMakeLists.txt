@@ -8,8 +8,9 @@ add_subdirectory(sensor)
 add_subdirectory(sim)
 add_subdirectory(exploration)
 add_subdirectory(recording)
+add_subdirectory(database)
 
 add_library(haptoscope_core INTERFACE)
 target_link_libraries(haptoscope_core INTERFACE
   haptoscope_common haptoscope_assets haptoscope_geometry haptoscope_features haptoscope_session haptoscope_sensor haptoscope_sim
-  haptoscope_exploration haptoscope_recording)
+  haptoscope_exploration haptoscope_recording haptoscope_database)

@@ -1,0 +1,87 @@
+#include "core/database/autonomous_scan.hpp"
+
+#include <cmath>
+#include <random>
+
+#include "core/common/rng.hpp"
+#include "core/database/range_scanner.hpp"
+#include "core/exploration/widest_unexplored_cone.hpp"
+#include "core/geometry/voxel_grid.hpp"
+
+namespace haptoscope::database {
+namespace {
+
+constexpr std::uint64_t kPurposeDirection = 0x5343414e44495231ull;  // "SCANDIR1"
+
+Eigen::Vector3d random_unit(Rng& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (;;) {
+    const Eigen::Vector3d v(n(rng), n(rng), n(rng));
+    if (v.norm() > 1e-9) return v.normalized();
+  }
+}
+
+Eigen::Vector3d centroid(const geometry::Cloud& c) {
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  for (const auto& p : c) s += p;
+  return c.empty() ? s : Eigen::Vector3d(s / static_cast<double>(c.size()));
+}
+
+}  // namespace
+
+AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams& params,
+                                 CoverageTracker& tracker, std::uint64_t seed) {
+  AutonomousScan out;
+  const sim::Aabb box = sim::bounding_box(caster.mesh());
+  const Eigen::Vector3d centre = 0.5 * (box.lo + box.hi);
+  const double radius = 0.5 * (box.hi - box.lo).norm() * params.fov_margin;
+  // The scanner stands on the sphere of radius 2 s_objmax (METHOD.md §8), farther for huge objects.
+  const double distance = std::max(2.0 * params.s_objmax, 1.5 * radius);
+  const double half_fov = covering_half_fov(radius, distance);
+
+  geometry::Cloud wuc_cloud;  // cumulative cloud at the coarse WUC leaf
+  std::vector<double> history;
+  for (int it = 0; it < params.max_iterations; ++it) {
+    Rng rng(derive_seed(seed, kPurposeDirection, static_cast<std::uint64_t>(it)));
+    ScanIteration step;
+    step.random = params.random_every > 0 ? it % params.random_every == 0 : it == 0;
+    if (step.random) {
+      step.direction = random_unit(rng);
+    } else {
+      // Widest Unexplored Cone with its vertex at the centroid of the cumulative cloud (§3.6).
+      const exploration::Cone cone = exploration::widest_unexplored_cone(wuc_cloud, centroid(wuc_cloud));
+      step.direction = cone.axis;
+    }
+    ScannerView view;
+    view.position = centre + step.direction * distance;
+    view.target = centre;
+    view.half_fov = half_fov;
+    view.rays_per_side = params.rays_per_side;
+    if (params.jitter) {
+      std::uniform_real_distribution<double> u(-0.5, 0.5);
+      view.jitter = {u(rng), u(rng)};
+    }
+    const geometry::Cloud hits = range_scan(caster, view);
+    step.hits = static_cast<int>(hits.size());
+    step.coverage = tracker.add(hits);
+    out.points.insert(out.points.end(), hits.begin(), hits.end());
+    out.viewpoints.insert(out.viewpoints.end(), hits.size(), view.position);
+    if (!hits.empty()) {
+      wuc_cloud.insert(wuc_cloud.end(), hits.begin(), hits.end());
+      wuc_cloud = geometry::voxel_grid_filter(wuc_cloud, params.wuc_leaf);
+    }
+    out.iterations.push_back(step);
+    history.push_back(step.coverage);
+    // Stop when the last `patience` scans together added less than min_gain of the surface.
+    const int n = static_cast<int>(history.size());
+    if (n >= params.min_iterations && n > params.patience &&
+        history[static_cast<std::size_t>(n - 1)] -
+                history[static_cast<std::size_t>(n - 1 - params.patience)] <
+            params.min_gain)
+      break;
+    if (step.coverage >= 1.0 && n >= params.min_iterations) break;
+  }
+  return out;
+}
+
+}  // namespace haptoscope::database

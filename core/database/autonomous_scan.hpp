@@ -1,0 +1,34 @@
+#pragma once
+// Autonomous scanning of a CAD mesh (thesis §4.2, METHOD.md §3): the laser scanner is placed by the
+// Widest Unexplored Cone around the cumulative scan cloud, with a random direction every
+// `random_every`-th iteration to escape local minima, until the coverage stops improving.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/database/coverage.hpp"
+#include "core/database/database_params.hpp"
+#include "core/sim/ray_caster.hpp"
+
+namespace haptoscope::database {
+
+struct ScanIteration {
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  // from the object centre to the scanner
+  bool random = false;                                   // a random escape direction, not WUC
+  int hits = 0;
+  double coverage = 0.0;  // tracker share after this scan
+};
+
+struct AutonomousScan {
+  geometry::Cloud points;      // every hit of every scan, in scan order
+  geometry::Cloud viewpoints;  // per point: the scanner position that saw it
+  std::vector<ScanIteration> iterations;
+  [[nodiscard]] double coverage() const { return iterations.empty() ? 0.0 : iterations.back().coverage; }
+};
+
+// Scans `caster`'s mesh. `tracker` measures coverage for the stopping rule; `seed` feeds the random
+// directions and jitter (derive_seed(seed, purpose, iteration)).
+[[nodiscard]] AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams& params,
+                                               CoverageTracker& tracker, std::uint64_t seed);
+
+}  // namespace haptoscope::database

@@ -1,0 +1,52 @@
+#pragma once
+// Parameters of database generation (METHOD.md §3, thesis §4.2). Plain structs with documented
+// defaults; every field that changes the stored data enters the params hash, so changing one
+// rebuilds every object.
+
+#include <cstdint>
+#include <string>
+
+#include "core/features/fpfh.hpp"
+#include "core/geometry/distance_field.hpp"
+
+namespace haptoscope::database {
+
+// The simulated laser scanner: a range camera (pinhole, square image) aimed at the centre of the
+// object's bounding sphere; it returns the first hit of each pixel ray.
+struct ScanParams {
+  int rays_per_side = 64;    // image of rays_per_side^2 rays
+  double s_objmax = 0.20;    // m (METHOD.md §3): the scanner stands at 2 s_objmax from the centre
+  double fov_margin = 1.05;  // the field of view covers the bounding sphere radius times this
+  bool jitter = true;        // a seeded sub-pixel offset per scan, so repeated views fill the gaps
+  // Placement (§4.2): Widest Unexplored Cone around the cumulative scan cloud, a random direction
+  // every random_every-th iteration (and at iteration 0) to escape local minima.
+  int random_every = 4;
+  int max_iterations = 48;  // hard stop
+  int min_iterations = 8;   // never stop before this
+  // Stop when the coverage gained over the last `patience` iterations is below min_gain (a share).
+  int patience = 6;
+  double min_gain = 0.0005;
+  double wuc_leaf = 0.005;  // the WUC runs on the cumulative cloud voxel-filtered at this leaf (m)
+};
+
+struct DatabaseParams {
+  ScanParams scan;
+  double fine_leaf = 0.002;                      // m: fine cloud (evaluation, ICP, distance field)
+  double coarse_leaf = 0.005;                    // m: coarse cloud, one FPFH per point (the 5 mm pad pitch)
+  features::FeatureParams features;              // normal radius 7 mm, feature radius 10 mm (METHOD.md §3)
+  geometry::DistanceFieldParams distance_field;  // 2 mm grid, 3 cm margin, clamped at 0.25 m
+  double coverage_distance = 0.002;              // m: a surface sample is covered within this of a fine point
+  int coverage_samples = 50000;                  // area-weighted surface samples per object
+  double coverage_target = 0.98;                 // reported; objects below are flagged in the summary
+  std::uint64_t seed = 1;                        // mixed with the object's input hash for every stream
+  std::size_t max_triangles = 2000000;           // meshes above are rejected for the database
+};
+
+// Canonical JSON of every field (fixed order and formatting: the params hash is over this text).
+[[nodiscard]] std::string params_json(const DatabaseParams& params);
+// Parses params_json output (for db info / load); false on a malformed or incomplete text.
+[[nodiscard]] bool parse_params_json(const std::string& text, DatabaseParams& out);
+// SHA-256 hex of params_json.
+[[nodiscard]] std::string params_hash(const DatabaseParams& params);
+
+}  // namespace haptoscope::database
