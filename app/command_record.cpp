@@ -157,6 +157,7 @@ int run_record(const std::vector<std::string>& args) {
     std::fprintf(stderr, "haptoscope: record failed: %s\n", summary.error().message.c_str());
     return 1;
   }
+  for (const std::string& w : summary->mesh_warnings) std::printf("warning: %s\n", w.c_str());
   std::printf("recorded %d steps (%d valid, %d contact sensels) in %.2f s: %s\n", summary->steps,
               summary->valid_steps, summary->contact_points, summary->seconds, options->out_path.c_str());
   return 0;

@@ -364,6 +364,7 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
     }
   }
   if (Status closed = (*writer)->close(); !closed) return closed.error();
+  summary.mesh_warnings = loaded->report.warnings;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return summary;
 }

@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/common/result.hpp"
 #include "core/geometry/pose.hpp"
@@ -52,6 +53,7 @@ struct RecordSummary {
   int valid_steps = 0;
   int contact_points = 0;
   double seconds = 0.0;
+  std::vector<std::string> mesh_warnings;  // from the mesh loader: several parts, open edges, size
 };
 
 using ProgressFn = std::function<void(const StepReport&)>;

@@ -172,8 +172,9 @@ std::optional<geometry::Pose> approach_until_contact(const Gripper& gripper, con
   for (const Eigen::Vector3d& p : probes) {
     const std::optional<RayHit> hit = object.cast(T_world_eef_start * p, dir, max_travel);
     if (!hit) continue;
-    travel =
-        std::min(travel, hit->normal.dot(dir) > 0.0 ? 0.0 : hit->t);  // back face first: touching already
+    // Front or back face alike: real meshes have open, single-sided parts (cup rims, labels), so a
+    // back face first does not mean the probe starts inside (the start pose is outside by design).
+    travel = std::min(travel, hit->t);
   }
   if (!std::isfinite(travel)) return std::nullopt;
   geometry::Pose T = T_world_eef_start;
