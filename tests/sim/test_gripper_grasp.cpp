@@ -55,6 +55,22 @@ TEST(ApproachUntilContact, StopsWhereTheFirstBodyPointMeetsACeiling) {
   EXPECT_FALSE(approach_until_contact(gripper, open, caster, T_world_start, 0.5 * travel).has_value());
 }
 
+// Open meshes (a cup's single-sided rim, a label) show the gripper back faces: those are surfaces
+// to touch too, not a sign that the gripper starts inside the object.
+TEST(ApproachUntilContact, SingleSidedSurfaceSeenFromBehindIsTouchedNotAtTheStart) {
+  const Gripper gripper(sensor::PadKind::standard);
+  const GripperState open;
+  const double H = 0.4;
+  const geometry::Pose T_world_start = geometry::pose_from_xyz_rpy(0.1, 0.2, -0.3, 0.3, 0.2, 0.1);
+  // Same ceiling as above, but its normal points away from the gripper.
+  const Mesh ceiling = test::make_plane(Eigen::Vector3d(0.0131, 0.0077, H), Eigen::Vector3d::UnitZ(), 1.0);
+  const RayCaster caster(test::transform(ceiling, T_world_start));
+  const auto touch = approach_until_contact(gripper, open, caster, T_world_start, 1.0);
+  ASSERT_TRUE(touch.has_value());
+  const double travel = (T_world_start.inverse() * *touch).translation().z();
+  EXPECT_NEAR(travel, H - highest_point(gripper, open), 1e-4);
+}
+
 TEST(ApproachUntilContact, SphereOnTheAxisIsTouchedByThePalm) {
   const Gripper gripper(sensor::PadKind::standard);
   const double R = 0.04;
