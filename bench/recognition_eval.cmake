@@ -1,0 +1,1 @@
+haptoscope_bench(recognition_eval DEPS haptoscope_recognition haptoscope_geometry)
