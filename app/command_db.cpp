@@ -66,6 +66,8 @@ class ProgressPrinter {
       std::printf("[%zu/%zu] %-24s %s", finished_, total_, r.name.c_str(), database::to_string(r.status));
       if (r.status != ObjectStatus::failed)
         std::printf("  %zu fine, %zu coarse points, coverage %.1f %%", r.fine, r.coarse, 100.0 * r.coverage);
+      else
+        std::printf("  %s", r.error.c_str());
       std::printf("\n");
       if (tty_) redraw();
     } else if (tty_) {
@@ -171,7 +173,8 @@ int run_build(const std::vector<std::string>& args) {
   if (inputs.empty()) return fail("db build: no objects to build");
 
   const database::DatabaseParams params;
-  std::printf("building %zu objects with %d jobs -> %s\n", inputs.size(), options.jobs, out->c_str());
+  std::printf("building %zu objects with %d job%s -> %s\n", inputs.size(), options.jobs,
+              options.jobs == 1 ? "" : "s", out->c_str());
   std::fflush(stdout);
   ProgressPrinter printer(inputs.size(), a->has("quiet"));
   options.progress = [&](const BuildProgress& p) { printer(p); };

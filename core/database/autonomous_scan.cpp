@@ -1,6 +1,7 @@
 #include "core/database/autonomous_scan.hpp"
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "core/common/rng.hpp"
@@ -12,6 +13,7 @@ namespace haptoscope::database {
 namespace {
 
 constexpr std::uint64_t kPurposeDirection = 0x5343414e44495231ull;  // "SCANDIR1"
+constexpr std::uint64_t kPurposeJitter = 0x5343414e4a495431ull;     // "SCANJIT1"
 
 Eigen::Vector3d random_unit(Rng& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
@@ -25,6 +27,27 @@ Eigen::Vector3d centroid(const geometry::Cloud& c) {
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
   for (const auto& p : c) s += p;
   return c.empty() ? s : Eigen::Vector3d(s / static_cast<double>(c.size()));
+}
+
+// A unit direction u such that the scanner at centre + u * distance sees `sample` unoccluded, found
+// by up to 16 random rays from the sample; nullopt when none escapes (a hidden or deep sample).
+std::optional<Eigen::Vector3d> sight_line_direction(const sim::RayCaster& caster,
+                                                    const Eigen::Vector3d& sample,
+                                                    const Eigen::Vector3d& centre, double distance,
+                                                    Rng& rng) {
+  for (int k = 0; k < 16; ++k) {
+    const Eigen::Vector3d d = random_unit(rng);
+    // Where sample + t d leaves the scanner sphere |x - centre| = distance (t > 0).
+    const Eigen::Vector3d o = sample - centre;
+    const double b = o.dot(d), c = o.squaredNorm() - distance * distance;
+    const double disc = b * b - c;
+    if (disc < 0.0) continue;
+    const double t = -b + std::sqrt(disc);
+    if (t <= 0.0) continue;
+    if (caster.occluded(sample, d, t, 1e-5)) continue;
+    return Eigen::Vector3d((o + t * d).normalized());
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -52,14 +75,46 @@ AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams&
       const exploration::Cone cone = exploration::widest_unexplored_cone(wuc_cloud, centroid(wuc_cloud));
       step.direction = cone.axis;
     }
-    ScannerView view;
-    view.position = centre + step.direction * distance;
-    view.target = centre;
-    view.half_fov = half_fov;
-    view.rays_per_side = params.rays_per_side;
-    if (params.jitter) {
-      std::uniform_real_distribution<double> u(-0.5, 0.5);
-      view.jitter = {u(rng), u(rng)};
+    const auto view_from = [&](const Eigen::Vector3d& direction) {
+      ScannerView view;
+      view.position = centre + direction * distance;
+      view.target = centre;
+      view.half_fov = half_fov;
+      view.rays_per_side = params.rays_per_side;
+      if (params.jitter) {
+        Rng jitter_rng(derive_seed(seed, kPurposeJitter, static_cast<std::uint64_t>(it)));
+        std::uniform_real_distribution<double> u(-0.5, 0.5);
+        view.jitter = {u(jitter_rng), u(jitter_rng)};
+      }
+      return view;
+    };
+    ScannerView view = view_from(step.direction);
+    if (step.random && params.escape_candidates > 1) {
+      // Best of several random escape directions by the coverage their scan would add.
+      // Candidates are judged on a half-resolution preview scan (4x fewer rays, same ranking).
+      const auto preview_gain = [&](ScannerView v) {
+        v.rays_per_side = std::max(8, params.rays_per_side / 2);
+        return tracker.gain(range_scan(caster, v));
+      };
+      double best_gain = preview_gain(view);
+      const auto consider = [&](const Eigen::Vector3d& d) {
+        const ScannerView candidate = view_from(d);
+        const double g = preview_gain(candidate);
+        if (g > best_gain) {
+          best_gain = g;
+          step.direction = d;
+          view = candidate;
+        }
+      };
+      for (int c = 1; c < params.escape_candidates; ++c) {
+        // Odd candidates are aimed: a scanner position on the sphere with a clear line of sight to a
+        // random uncovered sample (found by rays from the sample); even ones are plain random.
+        std::optional<Eigen::Vector3d> aimed;
+        if (c % 2 == 1)
+          if (auto s = tracker.random_uncovered(rng))
+            aimed = sight_line_direction(caster, *s, centre, distance, rng);
+        consider(aimed ? *aimed : random_unit(rng));
+      }
     }
     const geometry::Cloud hits = range_scan(caster, view);
     step.hits = static_cast<int>(hits.size());

@@ -1,6 +1,8 @@
 #include "core/database/coverage.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "core/common/rng.hpp"
 #include "core/sim/surface_sampling.hpp"
@@ -42,7 +44,8 @@ std::uint64_t CoverageTracker::key(long long x, long long y, long long z) const 
          (static_cast<std::uint64_t>(z + kOffset) & kMask);
 }
 
-double CoverageTracker::add(const geometry::Cloud& points) {
+template <class F>
+void CoverageTracker::for_each_uncovered_near(const geometry::Cloud& points, F&& f) const {
   const double d2 = distance_ * distance_;
   for (const auto& p : points) {
     const Eigen::Vector3d c = (p / distance_).array().floor();
@@ -54,15 +57,48 @@ double CoverageTracker::add(const geometry::Cloud& points) {
           const auto it = cells_.find(key(cx + dx, cy + dy, cz + dz));
           if (it == cells_.end()) continue;
           for (int i : it->second) {
-            auto& flag = covered_[static_cast<std::size_t>(i)];
-            if (flag == 0 && (samples_[static_cast<std::size_t>(i)] - p).squaredNorm() <= d2) {
-              flag = 1;
-              ++covered_count_;
-            }
+            const auto k = static_cast<std::size_t>(i);
+            if (covered_[k] == 0 && (samples_[k] - p).squaredNorm() <= d2) f(k);
           }
         }
   }
+}
+
+double CoverageTracker::add(const geometry::Cloud& points) {
+  for_each_uncovered_near(points, [&](std::size_t k) {
+    if (covered_[k] == 0) {
+      covered_[k] = 1;
+      ++covered_count_;
+    }
+  });
   return share();
+}
+
+double CoverageTracker::gain(const geometry::Cloud& points) const {
+  if (samples_.empty()) return 0.0;
+  if (stamp_.size() != samples_.size()) stamp_.assign(samples_.size(), 0);
+  if (++stamp_value_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    stamp_value_ = 1;
+  }
+  std::size_t fresh = 0;
+  for_each_uncovered_near(points, [&](std::size_t k) {
+    if (stamp_[k] != stamp_value_) {
+      stamp_[k] = stamp_value_;
+      ++fresh;
+    }
+  });
+  return static_cast<double>(fresh) / static_cast<double>(samples_.size());
+}
+
+std::optional<Eigen::Vector3d> CoverageTracker::random_uncovered(Rng& rng) const {
+  const std::size_t left = samples_.size() - covered_count_;
+  if (left == 0) return std::nullopt;
+  std::uniform_int_distribution<std::size_t> pick(0, left - 1);
+  std::size_t k = pick(rng);
+  for (std::size_t i = 0; i < samples_.size(); ++i)
+    if (covered_[i] == 0 && k-- == 0) return samples_[i];
+  return std::nullopt;
 }
 
 double CoverageTracker::share() const {

@@ -3,9 +3,11 @@
 // with area-weighted surface samples (each sample stands for total_area / N of the surface).
 
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
+#include "core/common/rng.hpp"
 #include "core/geometry/kd_tree.hpp"
 #include "core/sim/mesh.hpp"
 
@@ -24,15 +26,24 @@ class CoverageTracker {
  public:
   CoverageTracker(geometry::Cloud samples, double distance);
   double add(const geometry::Cloud& points);  // returns the covered share after adding
+  // The share `points` would add, without adding them (view planning).
+  [[nodiscard]] double gain(const geometry::Cloud& points) const;
   [[nodiscard]] double share() const;
+  // A uniformly chosen sample not yet covered (view planning); nullopt when all are covered.
+  [[nodiscard]] std::optional<Eigen::Vector3d> random_uncovered(Rng& rng) const;
 
  private:
   [[nodiscard]] std::uint64_t key(long long x, long long y, long long z) const;
+  // Calls f(sample index) for every uncovered sample within distance_ of a point (repeats possible).
+  template <class F>
+  void for_each_uncovered_near(const geometry::Cloud& points, F&& f) const;
   geometry::Cloud samples_;
   double distance_;
   std::unordered_map<std::uint64_t, std::vector<int>> cells_;
   std::vector<std::uint8_t> covered_;
   std::size_t covered_count_ = 0;
+  mutable std::vector<std::uint32_t> stamp_;  // gain(): per-sample mark of the current call
+  mutable std::uint32_t stamp_value_ = 0;
 };
 
 }  // namespace haptoscope::database

@@ -14,19 +14,22 @@ namespace haptoscope::database {
 // The simulated laser scanner: a range camera (pinhole, square image) aimed at the centre of the
 // object's bounding sphere; it returns the first hit of each pixel ray.
 struct ScanParams {
-  int rays_per_side = 64;    // image of rays_per_side^2 rays
+  int rays_per_side = 96;    // image of rays_per_side^2 rays (~2.6 mm apart across a 20 cm object)
   double s_objmax = 0.20;    // m (METHOD.md §3): the scanner stands at 2 s_objmax from the centre
   double fov_margin = 1.05;  // the field of view covers the bounding sphere radius times this
   bool jitter = true;        // a seeded sub-pixel offset per scan, so repeated views fill the gaps
   // Placement (§4.2): Widest Unexplored Cone around the cumulative scan cloud, a random direction
   // every random_every-th iteration (and at iteration 0) to escape local minima.
-  int random_every = 4;
-  int max_iterations = 48;  // hard stop
+  int random_every = 2;
+  // Each random escape draws this many directions and keeps the one whose scan would add the most
+  // coverage (a next-best-view on the CAD model; 1 = the thesis's single random direction).
+  int escape_candidates = 8;
+  int max_iterations = 96;  // hard stop
   int min_iterations = 8;   // never stop before this
   // Stop when the coverage gained over the last `patience` iterations is below min_gain (a share).
-  int patience = 6;
+  int patience = 8;
   double min_gain = 0.0005;
-  double wuc_leaf = 0.005;  // the WUC runs on the cumulative cloud voxel-filtered at this leaf (m)
+  double wuc_leaf = 0.010;  // the WUC runs on the cumulative cloud voxel-filtered at this leaf (m)
 };
 
 struct DatabaseParams {

@@ -1,0 +1,1 @@
+haptoscope_bench(database DEPS haptoscope_database)
