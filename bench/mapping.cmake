@@ -1,0 +1,1 @@
+haptoscope_bench(mapping DEPS haptoscope_mapping haptoscope_session)

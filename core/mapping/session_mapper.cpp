@@ -1,0 +1,66 @@
+#include "core/mapping/session_mapper.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "core/mapping/step_contacts.hpp"
+
+namespace haptoscope::mapping {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+SessionMapper::SessionMapper(std::vector<session::SensorLayout> sensors, const MappingParams& params)
+    : sensors_(std::move(sensors)), params_(params), contacts_(params.voxel_leaf), free_space_(params) {}
+
+StepMaps SessionMapper::add(const session::Step& step) {
+  StepMaps out;
+  out.step = step.index;
+  out.valid = step.valid;
+  ++steps_;
+
+  auto t0 = Clock::now();
+  if (step.valid) {
+    const geometry::Cloud points = step_contact_points(step, sensors_, params_, /*contact_only=*/true);
+    out.new_contact_points = static_cast<int>(points.size());
+    out.new_voxels = contacts_.add(points, step.index);  // Eq 3.3 fusion into PC_cum,t
+  }
+  out.fusion_ms = ms_since(t0);
+
+  t0 = Clock::now();
+  if (step.valid || params_.free_space_from_invalid_steps) {
+    // Every touch is evidence of a surface, so all pads' contacts are occupied (underwater: the
+    // pads not used for contact still keep their cells from being marked free).
+    const geometry::Cloud touches = step_contact_points(step, sensors_, params_, /*contact_only=*/false);
+    out.free_update = free_space_.update(touches, step.free_space);
+  }
+  out.octomap_ms = ms_since(t0);
+
+  t0 = Clock::now();
+  out.box = free_space_.box(contacts_.cloud());  // Eq 3.4
+  out.free_space_cloud = free_space_.free_space_cloud(out.box);
+  out.free_cloud_ms = ms_since(t0);
+
+  out.cumulative_cloud = contacts_.cloud();
+  out.acquired_step = contacts_.acquired_step();
+  return out;
+}
+
+std::vector<StepMaps> map_session(const session::Session& session, const MappingParams& params,
+                                  int last_step) {
+  SessionMapper mapper(session.sensors, params);
+  const std::size_t n = last_step < 0
+                            ? session.steps.size()
+                            : std::min(session.steps.size(), static_cast<std::size_t>(last_step) + 1);
+  std::vector<StepMaps> out;
+  out.reserve(n);
+  for (std::size_t t = 0; t < n; ++t) out.push_back(mapper.add(session.steps[t]));
+  return out;
+}
+
+}  // namespace haptoscope::mapping

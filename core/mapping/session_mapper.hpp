@@ -1,0 +1,54 @@
+#pragma once
+// Folds a session's steps into the cumulative contact cloud and the free-space map, one step at a
+// time (step t+1 costs only its own update plus the free-space cloud), and returns plain values.
+
+#include <vector>
+
+#include "core/geometry/pose.hpp"
+#include "core/mapping/contact_map.hpp"
+#include "core/mapping/free_space_map.hpp"
+#include "core/mapping/mapping_params.hpp"
+#include "core/session/session_types.hpp"
+
+namespace haptoscope::mapping {
+
+struct StepMaps {
+  int step = 0;
+  bool valid = true;                 // Step::valid; an invalid step leaves both maps as they were
+  geometry::Cloud cumulative_cloud;  // PC_cum,t (believed world frame)
+  std::vector<int> acquired_step;    // per point of cumulative_cloud: step it was first acquired at
+  geometry::Cloud free_space_cloud;  // PC_free,t (Eq 3.4)
+  Box box;                           // B of Eq 3.4
+  int new_contact_points = 0;        // raw contact points of this step (pads used for contact)
+  int new_voxels = 0;                // voxels of PC_cum created by this step
+  FreeSpaceUpdate free_update;       // cells this step marked occupied / free
+  double fusion_ms = 0.0;            // sensor model + voxel fusion
+  double octomap_ms = 0.0;           // occupancy update
+  double free_cloud_ms = 0.0;        // free-space cloud extraction
+};
+
+class SessionMapper {
+ public:
+  SessionMapper(std::vector<session::SensorLayout> sensors, const MappingParams& params = {});
+
+  // Processes the next step (steps must come in session order; step.index is taken as its number).
+  [[nodiscard]] StepMaps add(const session::Step& step);
+
+  [[nodiscard]] const ContactMap& contacts() const { return contacts_; }
+  [[nodiscard]] const FreeSpaceMap& free_space() const { return free_space_; }
+  [[nodiscard]] const MappingParams& params() const { return params_; }
+  [[nodiscard]] int steps_processed() const { return steps_; }
+
+ private:
+  std::vector<session::SensorLayout> sensors_;
+  MappingParams params_;
+  ContactMap contacts_;
+  FreeSpaceMap free_space_;
+  int steps_ = 0;
+};
+
+// Steps 0..last_step (all when last_step < 0 or past the end) of a session, one StepMaps per step.
+[[nodiscard]] std::vector<StepMaps> map_session(const session::Session& session,
+                                                const MappingParams& params = {}, int last_step = -1);
+
+}  // namespace haptoscope::mapping
