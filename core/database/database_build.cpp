@@ -120,6 +120,11 @@ Result<std::vector<BuildInput>> inputs_from_manifest(const std::string& manifest
     BuildInput in;
     in.name = e.name;
     in.mesh_path = e.file;
+    // Relative to the assets folder's parent (the source tree), as sessions record it: files travel.
+    std::error_code ec;
+    const fs::path base = fs::path(manifest_path).parent_path().parent_path();
+    const fs::path rel = fs::relative(e.file, base.empty() ? fs::path(".") : base, ec);
+    in.stored_path = ec || rel.empty() ? e.file : rel.generic_string();
     in.source = e.source;
     in.licence = e.licence;
     in.units = e.units;
@@ -305,7 +310,7 @@ Result<BuildSummary> build_database(const std::vector<BuildInput>& inputs, const
     info.name = inputs[i].name;
     info.source = inputs[i].source;
     info.licence = inputs[i].licence;
-    info.mesh_path = inputs[i].mesh_path;
+    info.mesh_path = inputs[i].stored_path.empty() ? inputs[i].mesh_path : inputs[i].stored_path;
     info.units = inputs[i].units;
     info.fit_max_length = inputs[i].fit_max_length;
     info.tags = inputs[i].tags;

@@ -14,8 +14,9 @@
 namespace haptoscope::database {
 
 struct BuildInput {
-  std::string name;       // unique; the file stem for plain meshes
-  std::string mesh_path;  // as given (resolved)
+  std::string name;         // unique; the file stem for plain meshes
+  std::string mesh_path;    // as given (resolved): the file that is read
+  std::string stored_path;  // recorded in the database (empty: mesh_path); manifests store it relative
   std::string source, licence;
   std::string units = "m";
   double fit_max_length = 0.0;

@@ -43,11 +43,11 @@ class TempDirTest : public ::testing::Test {
   // A 6 x 4 x 3 cm box and a 4 cm radius sphere as OBJ files (metres).
   BuildInput box_input(const std::string& name = "box") const {
     write_obj(sim::make_box({0.06, 0.04, 0.03}), path(name + ".obj"));
-    return BuildInput{name, path(name + ".obj"), "test", "CC0-1.0", "m", 0.0, {"test"}};
+    return BuildInput{name, path(name + ".obj"), "", "test", "CC0-1.0", "m", 0.0, {"test"}};
   }
   BuildInput sphere_input(const std::string& name = "sphere") const {
     write_obj(sim::make_icosphere(0.04, 3), path(name + ".obj"));
-    return BuildInput{name, path(name + ".obj"), "test", "CC0-1.0", "m", 0.0, {"test"}};
+    return BuildInput{name, path(name + ".obj"), "", "test", "CC0-1.0", "m", 0.0, {"test"}};
   }
 
   std::filesystem::path dir_;

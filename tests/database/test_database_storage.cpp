@@ -171,8 +171,8 @@ TEST_F(DatabaseStorage, RebuildsOnlyWhatChangedAndDropsRemovedObjects) {
 
 TEST_F(DatabaseStorage, BadMeshFailsAloneWithItsFileNamed) {
   std::ofstream(path("broken.obj")) << "v 0 0 0\nv nan 1 0\nv 0 1 0\nf 1 2 3\n";
-  BuildInput broken{"broken", path("broken.obj"), "test", "", "m", 0.0, {}};
-  BuildInput missing{"missing", path("missing.stl"), "test", "", "m", 0.0, {}};
+  BuildInput broken{"broken", path("broken.obj"), "", "test", "", "m", 0.0, {}};
+  BuildInput missing{"missing", path("missing.stl"), "", "test", "", "m", 0.0, {}};
   const BuildSummary s = build({box_input(), broken, missing}, path("a.hdb"));
   EXPECT_EQ(s.built, 1u);
   EXPECT_EQ(s.failed, 2u);
