@@ -33,6 +33,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(nanoflann REQUIRED)  # header-only k-d tree, private to geometry
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features)  # private to core/features
 find_package(octomap REQUIRED)  # occupancy octree, private to core/mapping
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)  # heat map figures (core/features)
 
 add_subdirectory(core)
 add_subdirectory(app)

@@ -5,7 +5,7 @@ include(GoogleTest)
 haptoscope_test_suite(common DEPS haptoscope_common)
 haptoscope_test_suite(assets DEPS haptoscope_assets)
 haptoscope_test_suite(geometry DEPS haptoscope_geometry)
-haptoscope_test_suite(features DEPS haptoscope_features)
+haptoscope_test_suite(features DEPS haptoscope_features opencv_core opencv_imgcodecs)  # reads figures back
 haptoscope_test_suite(recognition DEPS haptoscope_recognition)
 haptoscope_test_suite(session DEPS haptoscope_session)
 haptoscope_test_suite(sensor DEPS haptoscope_sensor)

@@ -8,3 +8,6 @@ list(FILTER pcl_dirs INCLUDE REGEX "pcl")
 target_include_directories(haptoscope_features SYSTEM PRIVATE ${pcl_dirs})
 target_link_libraries(haptoscope_features PRIVATE
   ${PCL_FEATURES_LIBRARY} ${PCL_SEARCH_LIBRARY} ${PCL_KDTREE_LIBRARY} ${PCL_COMMON_LIBRARY})
+# OpenCV draws the feature-study heat maps (heatmap_figure.cpp only); its imported targets' include
+# directories are SYSTEM already.
+target_link_libraries(haptoscope_features PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
