@@ -280,8 +280,13 @@ Result<BuildSummary> build_database(const std::vector<BuildInput>& inputs, const
       if (k >= slots.size() || cancel.load()) return;
       Slot& slot = slots[k];
       const auto t0 = std::chrono::steady_clock::now();
-      auto model = build_one(inputs[slot.input], params, slot.input_hash,
-                             [&](const char* stage) { locked_progress(slot.input, stage); });
+      Result<ObjectModel> model = Error{};
+      try {
+        model = build_one(inputs[slot.input], params, slot.input_hash,
+                          [&](const char* stage) { locked_progress(slot.input, stage); });
+      } catch (const std::exception& e) {  // e.g. out of memory inside a third-party library
+        model = make_error(inputs[slot.input].mesh_path, "", std::string("build failed: ") + e.what());
+      }
       std::lock_guard<std::mutex> lock(mutex);
       slot.seconds = seconds_since(t0);
       if (model) {

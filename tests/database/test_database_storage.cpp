@@ -115,7 +115,11 @@ TEST_F(DatabaseStorage, EveryBlobRoundTripsAndTheFieldMatchesExactDistances) {
 TEST_F(DatabaseStorage, TwoBuildsAreBitIdentical) {
   const auto inputs = std::vector<BuildInput>{box_input(), sphere_input()};
   const BuildSummary a = build(inputs, path("a.hdb"));
-  const BuildSummary b = build(inputs, path("b.hdb"));
+  BuildOptions one_job;
+  one_job.jobs = 1;  // a different job count must not change anything
+  auto b_result = build_database(inputs, test_params(), path("b.hdb"), one_job);
+  ASSERT_TRUE(b_result.ok()) << b_result.error().message;
+  const BuildSummary& b = *b_result;
   EXPECT_EQ(a.content_hash, b.content_hash);
   Database da = load(path("a.hdb")), dbb = load(path("b.hdb"));
   ASSERT_EQ(da.objects.size(), dbb.objects.size());
@@ -180,6 +184,17 @@ TEST_F(DatabaseStorage, BadMeshFailsAloneWithItsFileNamed) {
       << report_of(s, "broken").error;
   EXPECT_NE(report_of(s, "missing").error.find("missing.stl"), std::string::npos);
   EXPECT_EQ(load(path("a.hdb")).objects.size(), 1u);
+}
+
+TEST_F(DatabaseStorage, DuplicateNamesAreRefusedNamingBothFiles) {
+  BuildInput a = box_input("thing");
+  BuildInput b = sphere_input("other");
+  b.name = "thing";
+  auto s = build_database({a, b}, test_params(), path("a.hdb"));
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("thing.obj"), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("other.obj"), std::string::npos) << s.error().message;
+  EXPECT_FALSE(fs::exists(path("a.hdb")));
 }
 
 TEST_F(DatabaseStorage, TooManyTrianglesIsRejectedByName) {
