@@ -1,0 +1,1 @@
+haptoscope_bench(batch_ransac DEPS haptoscope_recognition haptoscope_database haptoscope_assets)
