@@ -30,12 +30,13 @@ Eigen::Vector3d centroid(const geometry::Cloud& c) {
 }
 
 // A unit direction u such that the scanner at centre + u * distance sees `sample` unoccluded, found
-// by up to 16 random rays from the sample; nullopt when none escapes (a hidden or deep sample).
+// by up to 256 random rays from the sample (cheap occlusion tests; deep cavities need many); nullopt
+// when none escapes (a hidden sample).
 std::optional<Eigen::Vector3d> sight_line_direction(const sim::RayCaster& caster,
                                                     const Eigen::Vector3d& sample,
                                                     const Eigen::Vector3d& centre, double distance,
                                                     Rng& rng) {
-  for (int k = 0; k < 16; ++k) {
+  for (int k = 0; k < 256; ++k) {
     const Eigen::Vector3d d = random_unit(rng);
     // Where sample + t d leaves the scanner sphere |x - centre| = distance (t > 0).
     const Eigen::Vector3d o = sample - centre;
@@ -97,8 +98,7 @@ AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams&
         return tracker.gain(range_scan(caster, v));
       };
       double best_gain = preview_gain(view);
-      const auto consider = [&](const Eigen::Vector3d& d) {
-        const ScannerView candidate = view_from(d);
+      const auto consider = [&](const Eigen::Vector3d& d, const ScannerView& candidate) {
         const double g = preview_gain(candidate);
         if (g > best_gain) {
           best_gain = g;
@@ -108,12 +108,28 @@ AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams&
       };
       for (int c = 1; c < params.escape_candidates; ++c) {
         // Odd candidates are aimed: a scanner position on the sphere with a clear line of sight to a
-        // random uncovered sample (found by rays from the sample); even ones are plain random.
-        std::optional<Eigen::Vector3d> aimed;
-        if (c % 2 == 1)
-          if (auto s = tracker.random_uncovered(rng))
-            aimed = sight_line_direction(caster, *s, centre, distance, rng);
-        consider(aimed ? *aimed : random_unit(rng));
+        // random uncovered sample (found by rays from the sample), looking at that sample with a field
+        // of view narrowed to a patch of aimed_patch_radius (dense rays into necks and cavities);
+        // even candidates are plain random directions looking at the centre.
+        // Up to 4 uncovered samples are tried: many may be hidden for good (inner shells).
+        std::optional<Eigen::Vector3d> sample, aimed;
+        for (int attempt = 0; c % 2 == 1 && attempt < 4 && !aimed; ++attempt) {
+          sample = tracker.random_uncovered(rng);
+          if (!sample) break;
+          aimed = sight_line_direction(caster, *sample, centre, distance, rng);
+        }
+        if (aimed) {
+          ScannerView candidate = view_from(*aimed);
+          if (params.aimed_patch_radius > 0.0) {
+            candidate.target = *sample;
+            candidate.half_fov = std::min(half_fov, covering_half_fov(params.aimed_patch_radius,
+                                                                      (candidate.position - *sample).norm()));
+          }
+          consider(*aimed, candidate);
+        } else {
+          const Eigen::Vector3d d = random_unit(rng);
+          consider(d, view_from(d));
+        }
       }
     }
     const geometry::Cloud hits = range_scan(caster, view);

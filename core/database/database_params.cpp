@@ -18,6 +18,7 @@ std::string params_json(const DatabaseParams& p) {
                {"jitter", p.scan.jitter},
                {"random_every", p.scan.random_every},
                {"escape_candidates", p.scan.escape_candidates},
+               {"aimed_patch_radius", p.scan.aimed_patch_radius},
                {"max_iterations", p.scan.max_iterations},
                {"min_iterations", p.scan.min_iterations},
                {"patience", p.scan.patience},
@@ -51,6 +52,7 @@ bool parse_params_json(const std::string& text, DatabaseParams& out) {
     p.scan.jitter = s.at("jitter").get<bool>();
     p.scan.random_every = s.at("random_every").get<int>();
     p.scan.escape_candidates = s.at("escape_candidates").get<int>();
+    p.scan.aimed_patch_radius = s.at("aimed_patch_radius").get<double>();
     p.scan.max_iterations = s.at("max_iterations").get<int>();
     p.scan.min_iterations = s.at("min_iterations").get<int>();
     p.scan.patience = s.at("patience").get<int>();

@@ -24,6 +24,9 @@ struct ScanParams {
   // Each random escape draws this many directions and keeps the one whose scan would add the most
   // coverage (a next-best-view on the CAD model; 1 = the thesis's single random direction).
   int escape_candidates = 8;
+  // Aimed candidates look at their uncovered sample with a field of view covering this radius (m);
+  // 0 = aimed candidates look at the centre with the full field of view.
+  double aimed_patch_radius = 0.03;
   int max_iterations = 96;  // hard stop
   int min_iterations = 8;   // never stop before this
   // Stop when the coverage gained over the last `patience` iterations is below min_gain (a share).
