@@ -162,7 +162,10 @@ Status check_header(const std::string& path) {
   const std::uint64_t page_size = page_size_raw == 1 ? 65536 : page_size_raw;
   const std::uint32_t pages = (std::uint32_t{h[28]} << 24) | (std::uint32_t{h[29]} << 16) |
                               (std::uint32_t{h[30]} << 8) | std::uint32_t{h[31]};
-  if (page_size > 0 && pages > 0 && static_cast<std::uint64_t>(pages) * page_size > size)
+  // The in-header page count is only valid when "version-valid-for" (offset 92) equals the change
+  // counter (offset 24); files from very old SQLite versions may carry a stale count.
+  const bool count_valid = std::memcmp(h.data() + 24, h.data() + 92, 4) == 0;
+  if (count_valid && page_size > 0 && pages > 0 && static_cast<std::uint64_t>(pages) * page_size > size)
     return make_error(path, "",
                       "truncated file (" + std::to_string(size) + " bytes, the header promises " +
                           std::to_string(static_cast<std::uint64_t>(pages) * page_size) + ")");
