@@ -110,6 +110,8 @@ Result<std::int64_t> pragma_int(sqlite3* db, const std::string& path, const char
   if (!s.valid())
     return make_error(path, "", "damaged or not an SQLite database (SQLite: " + s.error() + ")");
   const int rc = s.step();
+  if ((rc & 0xff) == SQLITE_BUSY || (rc & 0xff) == SQLITE_LOCKED)
+    return make_error(path, "", "the session is locked by another process (still busy after 2 s)");
   if (rc != SQLITE_ROW)
     return make_error(path, "", "damaged or not an SQLite database (SQLite: " + last_error(db) + ")");
   return static_cast<std::int64_t>(sqlite3_column_int64(s.get(), 0));
@@ -156,6 +158,28 @@ Status check_schema(sqlite3* db, const std::string& path) {
 
 }  // namespace
 
+namespace {
+// The checks after opening (both modes): application_id, format version, schema.
+Status check_opened(sqlite3* db, const std::string& path);
+}  // namespace
+
+Result<OpenedFile> open_untrusted_writable(const std::string& path) {
+  const bool has_sidecar = exists_nonempty(path + "-wal") || exists_nonempty(path + "-journal");
+  if (Status s = check_file(path, has_sidecar); !s) return s.error();
+  sqlite3* raw = nullptr;
+  const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOFOLLOW, nullptr);
+  DbHandle db(raw);
+  if (rc != SQLITE_OK) return make_error(path, "", "cannot open for writing: " + last_error(db.get()));
+  harden(db.get());
+  // Writing results is the only change made through this connection: checkpoint when closing so a
+  // finished session stays one file. Triggers stay off (only results rows are touched).
+  sqlite3_db_config(db.get(), SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 0, nullptr);
+  if (sqlite3_db_readonly(db.get(), "main") == 1)
+    return make_error(path, "", "read-only file or directory: results cannot be stored");
+  if (Status s = check_opened(db.get(), path); !s) return s.error();
+  return OpenedFile{std::move(db), kFormatVersion};
+}
+
 Result<OpenedFile> open_untrusted(const std::string& path) {
   // A crashed or live writer leaves -wal (or, during creation, -journal): its committed steps are
   // only in that log, so the file is opened read-write (never created) for SQLite to use the log,
@@ -182,15 +206,21 @@ Result<OpenedFile> open_untrusted(const std::string& path) {
   harden(db.get());
   if (std::string err = exec(db.get(), "PRAGMA query_only=ON"); !err.empty())
     return make_error(path, "", "cannot open: " + err);
+  if (Status s = check_opened(db.get(), path); !s) return s.error();
+  return OpenedFile{std::move(db), kFormatVersion};
+}
 
-  Result<std::int64_t> app = pragma_int(db.get(), path, "PRAGMA application_id");
+namespace {
+
+Status check_opened(sqlite3* db, const std::string& path) {
+  Result<std::int64_t> app = pragma_int(db, path, "PRAGMA application_id");
   if (!app) return app.error();
   if (*app != kApplicationId)
     return make_error(path, "",
                       "not a Haptoscope session (foreign SQLite database, application_id " +
                           hex32(static_cast<std::uint32_t>(*app)) + ", expected " +
                           hex32(static_cast<std::uint32_t>(kApplicationId)) + ")");
-  Result<std::int64_t> version = pragma_int(db.get(), path, "PRAGMA user_version");
+  Result<std::int64_t> version = pragma_int(db, path, "PRAGMA user_version");
   if (!version) return version.error();
   if (*version > kFormatVersion)
     return make_error(path, "",
@@ -207,8 +237,9 @@ Result<OpenedFile> open_untrusted(const std::string& path) {
     return make_error(path, "",
                       "format " + std::to_string(*version) + " is older than " +
                           std::to_string(kFormatVersion) + " and cannot be migrated");
-  if (Status s = check_schema(db.get(), path); !s) return s.error();
-  return OpenedFile{std::move(db), static_cast<int>(*version)};
+  return check_schema(db, path);
 }
+
+}  // namespace
 
 }  // namespace haptoscope::session::detail

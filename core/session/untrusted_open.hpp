@@ -17,4 +17,9 @@ struct OpenedFile {
 
 [[nodiscard]] Result<OpenedFile> open_untrusted(const std::string& path);
 
+// The same checks and defensive configuration, but read-write (never created, triggers and views
+// off, checkpoint on close) for rewriting derived data (the results table). A read-only file or
+// directory is an error that says so.
+[[nodiscard]] Result<OpenedFile> open_untrusted_writable(const std::string& path);
+
 }  // namespace haptoscope::session::detail
