@@ -41,11 +41,12 @@ const std::vector<FlagSpec> kInfoFlags = {
     {"help", false, "this text"},
 };
 
-const char* const kStages[] = {"hash",    "load",     "scan",           "merge",
+const char* const kStages[] = {"hash",    "load",     "reachability",   "scan", "merge",
                                "normals", "features", "distance field", "write"};
+constexpr int kStageCount = 9;
 
 int stage_index(const std::string& s) {
-  for (int i = 0; i < 8; ++i)
+  for (int i = 0; i < kStageCount; ++i)
     if (s == kStages[i]) return i;
   return 0;
 }
@@ -65,7 +66,9 @@ class ProgressPrinter {
       const ObjectReport& r = *p.report;
       std::printf("[%zu/%zu] %-24s %s", finished_, total_, r.name.c_str(), database::to_string(r.status));
       if (r.status != ObjectStatus::failed)
-        std::printf("  %zu fine, %zu coarse points, coverage %.1f %%", r.fine, r.coarse, 100.0 * r.coverage);
+        std::printf(
+            "  %zu fine, %zu coarse points, coverage %.1f %%, reachable %.1f %%, of reachable %.1f %%",
+            r.fine, r.coarse, 100.0 * r.coverage, 100.0 * r.reachable, 100.0 * r.coverage_of_reachable);
       else
         std::printf("  %s", r.error.c_str());
       std::printf("\n");
@@ -84,7 +87,7 @@ class ProgressPrinter {
     std::string line;
     for (const auto& [i, a] : active_) {
       const int k = stage_index(a.second);
-      std::string bar(7, '.');
+      std::string bar(kStageCount - 1, '.');
       for (int j = 0; j < k; ++j) bar[static_cast<std::size_t>(j)] = '#';
       line += (line.empty() ? "" : "  ") + a.first + " [" + bar + "] " + a.second;
     }
@@ -98,28 +101,37 @@ class ProgressPrinter {
 };
 
 void print_summary(const database::BuildSummary& s, double coverage_target) {
-  std::printf("\n%-24s %9s %8s %9s %9s %8s  %s\n", "object", "fine", "coarse", "features", "coverage",
-              "time s", "status");
+  std::printf("\n%-24s %9s %8s %9s %9s %9s %9s %8s  %s\n", "object", "fine", "coarse", "features", "coverage",
+              "reachable", "of reach.", "time s", "status");
   for (const ObjectReport& r : s.objects) {
     if (r.status == ObjectStatus::failed) {
-      std::printf("%-24s %9s %8s %9s %9s %8.2f  FAILED %s\n", r.name.c_str(), "-", "-", "-", "-", r.seconds,
-                  r.error.c_str());
+      std::printf("%-24s %9s %8s %9s %9s %9s %9s %8.2f  FAILED %s\n", r.name.c_str(), "-", "-", "-", "-", "-",
+                  "-", r.seconds, r.error.c_str());
       continue;
     }
-    std::printf("%-24s %9zu %8zu %9zu %8.1f%% %8.2f  %s%s\n", r.name.c_str(), r.fine, r.coarse, r.features,
-                100.0 * r.coverage, r.seconds, database::to_string(r.status),
-                r.coverage < coverage_target ? " (coverage below target)" : "");
+    const bool low = r.coverage_of_reachable < coverage_target;
+    std::printf("%-24s %9zu %8zu %9zu %8.1f%% %8.1f%% %8.1f%% %8.2f  %s%s\n", r.name.c_str(), r.fine,
+                r.coarse, r.features, 100.0 * r.coverage, 100.0 * r.reachable,
+                100.0 * r.coverage_of_reachable, r.seconds, database::to_string(r.status),
+                low ? " (below target)" : "");
   }
   const database::StageTimes& t = s.times;
   std::printf("\n%zu built, %zu unchanged, %zu failed, %zu dropped in %.1f s -> %s\n", s.built, s.unchanged,
               s.failed, s.dropped, s.seconds, s.path.c_str());
   if (s.built > 0)
     std::printf(
-        "stage times (s, summed over objects): load %.2f  scan %.2f  merge %.2f  normals %.2f  features %.2f "
-        " "
-        "distance field %.2f  write %.2f\n",
-        t.load, t.scan, t.merge, t.normals, t.features, t.distance_field, t.write);
+        "stage times (s, summed over objects): load %.2f  reachability %.2f  scan %.2f  merge %.2f  normals "
+        "%.2f  features %.2f  distance field %.2f  write %.2f\n",
+        t.load, t.reach, t.scan, t.merge, t.normals, t.features, t.distance_field, t.write);
   std::printf("content hash %s\n", s.content_hash.c_str());
+  // The target is checked on the reachable surface: a warning, not an error (docs/database.md).
+  for (const ObjectReport& r : s.objects)
+    if (r.status != ObjectStatus::failed && r.coverage_of_reachable < coverage_target)
+      std::printf(
+          "warning: %s: coverage of the reachable surface %.1f %% is below the %.0f %% target (coverage %.1f "
+          "%%, reachable %.1f %%)\n",
+          r.name.c_str(), 100.0 * r.coverage_of_reachable, 100.0 * coverage_target, 100.0 * r.coverage,
+          100.0 * r.reachable);
 }
 
 int run_build(const std::vector<std::string>& args) {
@@ -218,12 +230,18 @@ nlohmann::ordered_json info_json(const database::DatabaseInfo& info) {
     x["coarse_points"] = o.coarse_count;
     x["features"] = o.feature_count;
     x["coverage"] = o.coverage;
+    x["reachable"] = o.reachable;
+    x["coverage_of_reachable"] = o.coverage_of_reachable;
     x["scan_iterations"] = o.scan_iterations;
     x["input_hash"] = o.input_hash;
     x["model_hash"] = o.model_hash;
-    x["timings_s"] = {{"load", o.times.load},         {"scan", o.times.scan},
-                      {"merge", o.times.merge},       {"normals", o.times.normals},
-                      {"features", o.times.features}, {"distance_field", o.times.distance_field},
+    x["timings_s"] = {{"load", o.times.load},
+                      {"reachability", o.times.reach},
+                      {"scan", o.times.scan},
+                      {"merge", o.times.merge},
+                      {"normals", o.times.normals},
+                      {"features", o.times.features},
+                      {"distance_field", o.times.distance_field},
                       {"write", o.times.write}};
     j["objects"].push_back(x);
   }
@@ -253,16 +271,17 @@ int run_info(const std::vector<std::string>& args) {
               info->format_version, info->tool_version.c_str());
   std::printf("content hash  %s\nparams hash   %s\nparameters    %s\n\n", info->content_hash.c_str(),
               info->params_hash.c_str(), info->params_json.c_str());
-  std::printf("%-24s %-28s %-20s %8s %7s %8s %9s\n", "object", "source", "extent (cm)", "fine", "coarse",
-              "features", "coverage");
+  std::printf("%-24s %-28s %-20s %8s %7s %8s %9s %9s %9s\n", "object", "source", "extent (cm)", "fine",
+              "coarse", "features", "coverage", "reachable", "of reach.");
   std::size_t fine = 0, features = 0;
   for (const database::ObjectInfo& o : info->objects) {
     char extent[64];
     std::snprintf(extent, sizeof extent, "%.1f x %.1f x %.1f", 100 * o.extent.x(), 100 * o.extent.y(),
                   100 * o.extent.z());
     std::string source = o.source.size() > 28 ? o.source.substr(0, 25) + "..." : o.source;
-    std::printf("%-24s %-28s %-20s %8zu %7zu %8zu %8.1f%%\n", o.name.c_str(), source.c_str(), extent,
-                o.fine_count, o.coarse_count, o.feature_count, 100.0 * o.coverage);
+    std::printf("%-24s %-28s %-20s %8zu %7zu %8zu %8.1f%% %8.1f%% %8.1f%%\n", o.name.c_str(), source.c_str(),
+                extent, o.fine_count, o.coarse_count, o.feature_count, 100.0 * o.coverage,
+                100.0 * o.reachable, 100.0 * o.coverage_of_reachable);
     fine += o.fine_count;
     features += o.feature_count;
   }

@@ -68,11 +68,13 @@ int load_only(const std::string& path) {
 void print_stages(const char* label, const database::BuildSummary& s) {
   const auto& t = s.times;
   std::printf(
-      "%s: %zu objects in %.2f s wall; stages (s, summed over objects): load %.2f scan %.2f merge %.2f "
+      "%s: %zu objects in %.2f s wall; stages (s, summed over objects): load %.2f reachability %.2f scan "
+      "%.2f "
+      "merge %.2f "
       "normals %.2f "
       "features %.2f distance field %.2f write %.2f\n",
-      label, s.objects.size(), s.seconds, t.load, t.scan, t.merge, t.normals, t.features, t.distance_field,
-      t.write);
+      label, s.objects.size(), s.seconds, t.load, t.reach, t.scan, t.merge, t.normals, t.features,
+      t.distance_field, t.write);
 }
 
 }  // namespace

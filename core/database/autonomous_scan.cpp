@@ -53,15 +53,21 @@ std::optional<Eigen::Vector3d> sight_line_direction(const sim::RayCaster& caster
 
 }  // namespace
 
-AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams& params,
-                                 CoverageTracker& tracker, std::uint64_t seed) {
-  AutonomousScan out;
-  const sim::Aabb box = sim::bounding_box(caster.mesh());
-  const Eigen::Vector3d centre = 0.5 * (box.lo + box.hi);
+ScanSphere scan_sphere(const sim::Mesh& mesh, const ScanParams& params) {
+  const sim::Aabb box = sim::bounding_box(mesh);
   const double radius = 0.5 * (box.hi - box.lo).norm() * params.fov_margin;
   // The scanner stands on the sphere of radius 2 s_objmax (METHOD.md §8), farther for huge objects.
-  const double distance = std::max(2.0 * params.s_objmax, 1.5 * radius);
-  const double half_fov = covering_half_fov(radius, distance);
+  return {0.5 * (box.lo + box.hi), std::max(2.0 * params.s_objmax, 1.5 * radius)};
+}
+
+AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams& params,
+                                 CoverageTracker& tracker, std::uint64_t seed, const Reachability* reach) {
+  AutonomousScan out;
+  const sim::Aabb box = sim::bounding_box(caster.mesh());
+  const ScanSphere sphere = scan_sphere(caster.mesh(), params);
+  const Eigen::Vector3d centre = sphere.centre;
+  const double distance = sphere.distance;
+  const double half_fov = covering_half_fov(0.5 * (box.hi - box.lo).norm() * params.fov_margin, distance);
 
   geometry::Cloud wuc_cloud;  // cumulative cloud at the coarse WUC leaf
   std::vector<double> history;
@@ -111,12 +117,17 @@ AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams&
         // random uncovered sample (found by rays from the sample), looking at that sample with a field
         // of view narrowed to a patch of aimed_patch_radius (dense rays into necks and cavities);
         // even candidates are plain random directions looking at the centre.
-        // Up to 4 uncovered samples are tried: many may be hidden for good (inner shells).
+        // With the reachable samples known, the sample is a reachable uncovered one and a viewpoint
+        // that sees it is known; otherwise up to 4 uncovered samples are tried (many may be hidden
+        // for good: inner shells).
         std::optional<Eigen::Vector3d> sample, aimed;
-        for (int attempt = 0; c % 2 == 1 && attempt < 4 && !aimed; ++attempt) {
-          sample = tracker.random_uncovered(rng);
-          if (!sample) break;
-          aimed = sight_line_direction(caster, *sample, centre, distance, rng);
+        for (int attempt = 0; (reach != nullptr || c % 2 == 1) && attempt < 4 && !aimed; ++attempt) {
+          const std::optional<std::size_t> index = tracker.random_uncovered(rng);
+          if (!index) break;
+          sample = tracker.sample(*index);
+          aimed = reach != nullptr ? std::optional<Eigen::Vector3d>(
+                                         reach->sight_direction(caster, *index, params.aim_tries, rng))
+                                   : sight_line_direction(caster, *sample, centre, distance, rng);
         }
         if (aimed) {
           ScannerView candidate = view_from(*aimed);
@@ -142,7 +153,7 @@ AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams&
       wuc_cloud = geometry::voxel_grid_filter(wuc_cloud, params.wuc_leaf);
     }
     out.iterations.push_back(step);
-    history.push_back(step.coverage);
+    history.push_back(reach != nullptr ? tracker.eligible_share() : step.coverage);
     // Stop when the last `patience` scans together added less than min_gain of the surface.
     const int n = static_cast<int>(history.size());
     if (n >= params.min_iterations && n > params.patience &&
@@ -150,7 +161,7 @@ AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams&
                 history[static_cast<std::size_t>(n - 1 - params.patience)] <
             params.min_gain)
       break;
-    if (step.coverage >= 1.0 && n >= params.min_iterations) break;
+    if (history.back() >= 1.0 && n >= params.min_iterations) break;
   }
   return out;
 }

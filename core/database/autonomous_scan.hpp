@@ -8,6 +8,7 @@
 
 #include "core/database/coverage.hpp"
 #include "core/database/database_params.hpp"
+#include "core/database/reachability.hpp"
 #include "core/sim/ray_caster.hpp"
 
 namespace haptoscope::database {
@@ -26,9 +27,17 @@ struct AutonomousScan {
   [[nodiscard]] double coverage() const { return iterations.empty() ? 0.0 : iterations.back().coverage; }
 };
 
+// The sphere the scanner stands on: radius 2 s_objmax around the bounding-box centre, farther for
+// objects whose bounding sphere (x fov_margin) would not fit 1.5 times inside.
+[[nodiscard]] ScanSphere scan_sphere(const sim::Mesh& mesh, const ScanParams& params);
+
 // Scans `caster`'s mesh. `tracker` measures coverage for the stopping rule; `seed` feeds the random
-// directions and jitter (derive_seed(seed, purpose, iteration)).
+// directions and jitter (derive_seed(seed, purpose, iteration)). With `reach` (over the tracker's
+// samples; the tracker's eligible samples should be the reachable ones), aimed escapes pick a
+// reachable uncovered sample and a viewpoint known to see it; without, a random uncovered sample and
+// up to 256 random sight-line rays.
 [[nodiscard]] AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams& params,
-                                               CoverageTracker& tracker, std::uint64_t seed);
+                                               CoverageTracker& tracker, std::uint64_t seed,
+                                               const Reachability* reach = nullptr);
 
 }  // namespace haptoscope::database

@@ -10,11 +10,19 @@
 #include "core/common/rng.hpp"
 #include "core/geometry/kd_tree.hpp"
 #include "core/sim/mesh.hpp"
+#include "core/sim/surface_sampling.hpp"
 
 namespace haptoscope::database {
 
-// `count` area-weighted samples of the surface from a seeded stream.
+// `count` area-weighted samples of the surface from a seeded stream (with their triangle normals).
+[[nodiscard]] std::vector<sim::SurfaceSample> coverage_surface_samples(const sim::Mesh& mesh, int count,
+                                                                       std::uint64_t seed);
+// The same samples' points.
 [[nodiscard]] geometry::Cloud coverage_samples(const sim::Mesh& mesh, int count, std::uint64_t seed);
+
+// Per sample: 1 when a point of the scanned cloud lies within `distance` (the final figure's test).
+[[nodiscard]] std::vector<std::uint8_t> covered_samples(const geometry::Cloud& samples,
+                                                        const geometry::KdTree& cloud_tree, double distance);
 
 // The covered share of `samples` against a k-d tree of the scanned cloud (the reported figure).
 [[nodiscard]] double coverage_share(const geometry::Cloud& samples, const geometry::KdTree& cloud_tree,
@@ -26,11 +34,17 @@ class CoverageTracker {
  public:
   CoverageTracker(geometry::Cloud samples, double distance);
   double add(const geometry::Cloud& points);  // returns the covered share after adding
-  // The share `points` would add, without adding them (view planning).
+  // Restricts view planning to the samples marked 1 (the reachable ones; one flag per sample):
+  // gain(), eligible_share() and random_uncovered() then count only those. Default: all samples.
+  void set_eligible(std::vector<std::uint8_t> eligible);
+  // The share of the eligible samples that `points` would add, without adding them (view planning).
   [[nodiscard]] double gain(const geometry::Cloud& points) const;
-  [[nodiscard]] double share() const;
-  // A uniformly chosen sample not yet covered (view planning); nullopt when all are covered.
-  [[nodiscard]] std::optional<Eigen::Vector3d> random_uncovered(Rng& rng) const;
+  [[nodiscard]] double share() const;           // covered samples / all samples
+  [[nodiscard]] double eligible_share() const;  // covered eligible samples / eligible samples
+  // A uniformly chosen eligible sample not yet covered, by index (view planning); nullopt when all
+  // eligible samples are covered.
+  [[nodiscard]] std::optional<std::size_t> random_uncovered(Rng& rng) const;
+  [[nodiscard]] const Eigen::Vector3d& sample(std::size_t index) const { return samples_[index]; }
 
  private:
   [[nodiscard]] std::uint64_t key(long long x, long long y, long long z) const;
@@ -42,6 +56,8 @@ class CoverageTracker {
   std::unordered_map<std::uint64_t, std::vector<int>> cells_;
   std::vector<std::uint8_t> covered_;
   std::size_t covered_count_ = 0;
+  std::vector<std::uint8_t> eligible_;  // empty: every sample is eligible
+  std::size_t eligible_count_ = 0, eligible_covered_ = 0;
   mutable std::vector<std::uint32_t> stamp_;  // gain(): per-sample mark of the current call
   mutable std::uint32_t stamp_value_ = 0;
 };

@@ -25,7 +25,9 @@ struct ObjectInfo {
   Eigen::Vector3d extent = Eigen::Vector3d::Zero();
   double surface_area = 0.0;
   std::size_t triangles = 0;
-  double coverage = 0.0;
+  double coverage = 0.0;               // share of the mesh area within 2 mm of a scanned point
+  double reachable = 0.0;              // share of the mesh area an outside scanner can see
+  double coverage_of_reachable = 0.0;  // share of the reachable area within 2 mm of a scanned point
   int scan_iterations = 0, scan_hits = 0;
   std::size_t fine_count = 0, coarse_count = 0, feature_count = 0;
   StageTimes times;

@@ -211,7 +211,9 @@ Result<BuildSummary> build_database(const std::vector<BuildInput>& inputs, const
   std::optional<DatabaseInfo> old_info;
   detail::DbHandle old_db;
   std::error_code ec;
-  if (fs::exists(out_path, ec)) {
+  // A database of an older format is replaced (every object is rebuilt: the input hash includes the
+  // format version); anything else at OUT that cannot be read is never overwritten.
+  if (fs::exists(out_path, ec) && !detail::is_older_format(out_path)) {
     auto info = read_database_info(out_path);
     auto db = detail::open_untrusted(out_path);
     if (!info || !db)
@@ -332,6 +334,8 @@ Result<BuildSummary> build_database(const std::vector<BuildInput>& inputs, const
       r.coarse = old.coarse_count;
       r.features = old.feature_count;
       r.coverage = old.coverage;
+      r.reachable = old.reachable;
+      r.coverage_of_reachable = old.coverage_of_reachable;
       r.scan_iterations = old.scan_iterations;
       r.times = old.times;
       written.push_back(info);
@@ -374,6 +378,8 @@ Result<BuildSummary> build_database(const std::vector<BuildInput>& inputs, const
     r.coarse = m.coarse_points.size();
     r.features = m.features.size();
     r.coverage = m.coverage;
+    r.reachable = m.reachable;
+    r.coverage_of_reachable = m.coverage_of_reachable;
     r.scan_iterations = m.scan_iterations;
     r.times = m.times;
     r.seconds += m.times.write;

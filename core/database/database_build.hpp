@@ -38,7 +38,7 @@ struct ObjectReport {
   ObjectStatus status = ObjectStatus::failed;
   std::string error;  // failed: the reason, naming the file
   std::size_t fine = 0, coarse = 0, features = 0;
-  double coverage = 0.0;
+  double coverage = 0.0, reachable = 0.0, coverage_of_reachable = 0.0;
   int scan_iterations = 0;
   double seconds = 0.0;  // wall-clock time of this object's build (0 when unchanged)
   StageTimes times;
@@ -47,8 +47,8 @@ struct ObjectReport {
 struct BuildProgress {
   std::size_t object = 0;  // index into the inputs
   std::string name;
-  std::string stage;  // "hash", "load", "scan", "merge", "normals", "features", "distance field", "write",
-                      // "done"
+  std::string stage;  // "hash", "load", "reachability", "scan", "merge", "normals", "features",
+                      // "distance field", "write", "done"
   const ObjectReport* report = nullptr;  // set with stage "done"
 };
 

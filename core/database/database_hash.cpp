@@ -11,7 +11,7 @@ namespace haptoscope::database {
 
 std::string model_hash(const ObjectModel& m) {
   Sha256 h;
-  h.update("haptoscope-model/1");
+  h.update("haptoscope-model/2");
   const auto blob = [&](const std::vector<std::uint8_t>& b) {
     h.update_u64(b.size());
     h.update(b);
@@ -29,6 +29,8 @@ std::string model_hash(const ObjectModel& m) {
   for (int i = 0; i < 3; ++i) h.update_u64(static_cast<std::uint64_t>(df.dims()[i]));
   blob(encode_u16(df.values()));
   h.update_f64(m.coverage);
+  h.update_f64(m.reachable);
+  h.update_f64(m.coverage_of_reachable);
   return h.hex();
 }
 

@@ -19,6 +19,7 @@ std::string params_json(const DatabaseParams& p) {
                {"random_every", p.scan.random_every},
                {"escape_candidates", p.scan.escape_candidates},
                {"aimed_patch_radius", p.scan.aimed_patch_radius},
+               {"aim_tries", p.scan.aim_tries},
                {"max_iterations", p.scan.max_iterations},
                {"min_iterations", p.scan.min_iterations},
                {"patience", p.scan.patience},
@@ -35,6 +36,10 @@ std::string params_json(const DatabaseParams& p) {
             {"coverage_distance", p.coverage_distance},
             {"coverage_samples", p.coverage_samples},
             {"coverage_target", p.coverage_target},
+            {"reach_viewpoints", p.reach_viewpoints},
+            {"reach_coarse_viewpoints", p.reach_coarse_viewpoints},
+            {"reach_local_viewpoints", p.reach_local_viewpoints},
+            {"reach_tolerance", p.reach_tolerance},
             {"seed", p.seed},
             {"max_triangles", p.max_triangles}};
   return j.dump();
@@ -53,6 +58,7 @@ bool parse_params_json(const std::string& text, DatabaseParams& out) {
     p.scan.random_every = s.at("random_every").get<int>();
     p.scan.escape_candidates = s.at("escape_candidates").get<int>();
     p.scan.aimed_patch_radius = s.at("aimed_patch_radius").get<double>();
+    p.scan.aim_tries = s.at("aim_tries").get<int>();
     p.scan.max_iterations = s.at("max_iterations").get<int>();
     p.scan.min_iterations = s.at("min_iterations").get<int>();
     p.scan.patience = s.at("patience").get<int>();
@@ -68,6 +74,10 @@ bool parse_params_json(const std::string& text, DatabaseParams& out) {
     p.coverage_distance = j.at("coverage_distance").get<double>();
     p.coverage_samples = j.at("coverage_samples").get<int>();
     p.coverage_target = j.at("coverage_target").get<double>();
+    p.reach_viewpoints = j.at("reach_viewpoints").get<int>();
+    p.reach_coarse_viewpoints = j.at("reach_coarse_viewpoints").get<int>();
+    p.reach_local_viewpoints = j.at("reach_local_viewpoints").get<int>();
+    p.reach_tolerance = j.at("reach_tolerance").get<double>();
     p.seed = j.at("seed").get<std::uint64_t>();
     p.max_triangles = j.at("max_triangles").get<std::size_t>();
     out = p;

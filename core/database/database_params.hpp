@@ -27,6 +27,9 @@ struct ScanParams {
   // Aimed candidates look at their uncovered sample with a field of view covering this radius (m);
   // 0 = aimed candidates look at the centre with the full field of view.
   double aimed_patch_radius = 0.03;
+  // With the reachable surface known, an aimed candidate tests up to this many viewpoints for the one
+  // that faces its sample most squarely (docs/database.md).
+  int aim_tries = 256;
   int max_iterations = 96;  // hard stop
   int min_iterations = 8;   // never stop before this
   // Stop when the coverage gained over the last `patience` iterations is below min_gain (a share).
@@ -43,9 +46,19 @@ struct DatabaseParams {
   geometry::DistanceFieldParams distance_field;  // 2 mm grid, 3 cm margin, clamped at 0.25 m
   double coverage_distance = 0.002;              // m: a surface sample is covered within this of a fine point
   int coverage_samples = 50000;                  // area-weighted surface samples per object
-  double coverage_target = 0.98;                 // reported; objects below are flagged in the summary
-  std::uint64_t seed = 1;                        // mixed with the object's input hash for every stream
-  std::size_t max_triangles = 2000000;           // meshes above are rejected for the database
+  double coverage_target = 0.98;                 // on the reachable surface; objects below get a warning
+  // Reachable surface: a sample is reachable when the line from one of reach_viewpoints positions on
+  // the scanner sphere (or the line along its normal) first meets the surface within reach_tolerance
+  // of it, i.e. when a scanner could put a point within that distance of it. The tolerance equals
+  // coverage_distance, so reachable is the cap of the coverage figure (docs/database.md).
+  // Two tiers (reachability.hpp): every sample tries reach_coarse_viewpoints of them; unseen samples
+  // next to a reachable one try the reach_local_viewpoints nearest to the direction that sees it.
+  int reach_viewpoints = 1024;
+  int reach_coarse_viewpoints = 256;
+  int reach_local_viewpoints = 128;
+  double reach_tolerance = 0.002;       // m
+  std::uint64_t seed = 1;               // mixed with the object's input hash for every stream
+  std::size_t max_triangles = 2000000;  // meshes above are rejected for the database
 };
 
 // Canonical JSON of every field (fixed order and formatting: the params hash is over this text).

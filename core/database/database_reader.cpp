@@ -12,7 +12,9 @@ namespace {
 
 using detail::Stmt;
 
-constexpr int kInfoColumns = 30;  // object_columns()[0 .. 29]: metadata and the distance-field header
+// Column indices by name (object_columns() order): the metadata and distance-field header come
+// first, the blobs from fine_points on.
+int col(std::string_view name) { return detail::object_column(name); }
 
 Result<std::string> meta_value(sqlite3* db, const std::string& path, const char* key) {
   Stmt s(db, "SELECT value FROM meta WHERE key = ?1");
@@ -34,6 +36,7 @@ StageTimes parse_times(const std::string& text) {
     return j.contains(k) && j[k].is_number() ? j[k].get<double>() : 0.0;
   };
   t.load = get("load");
+  t.reach = get("reach");
   t.scan = get("scan");
   t.merge = get("merge");
   t.normals = get("normals");
@@ -55,48 +58,52 @@ std::vector<std::string> parse_tags(const std::string& text) {
 // Reads the metadata columns of the current row; `where` is the error prefix.
 Result<ObjectInfo> read_info_row(const Stmt& s, const std::string& path) {
   ObjectInfo o;
-  o.name = s.column_text(0);
+  o.name = s.column_text(col("name"));
   const std::string where = "object \"" + o.name + "\"";
   if (o.name.empty() || o.name.size() > 256)
     return make_error(path, "objects.name", "empty or longer than 256");
-  const int text_columns[] = {1, 2, 3, 4, 6, 7, 8, 20};
-  for (int c : text_columns)
-    if (s.column_type(c) != SQLITE_TEXT)
-      return make_error(path, where,
-                        detail::object_columns()[static_cast<std::size_t>(c)] + ": expected text");
-  o.source = s.column_text(1);
-  o.licence = s.column_text(2);
-  o.mesh_path = s.column_text(3);
-  o.units = s.column_text(4);
-  o.fit_max_length = s.column_double(5);
-  o.tags = parse_tags(s.column_text(6));
-  o.input_hash = s.column_text(7);
-  o.model_hash = s.column_text(8);
-  o.extent = {s.column_double(9), s.column_double(10), s.column_double(11)};
-  o.surface_area = s.column_double(12);
-  const auto count = [&](int c, std::int64_t max, std::size_t& out) -> Status {
+  for (const char* c :
+       {"source", "licence", "mesh_path", "units", "tags", "input_hash", "model_hash", "timings"})
+    if (s.column_type(col(c)) != SQLITE_TEXT)
+      return make_error(path, where, std::string(c) + ": expected text");
+  o.source = s.column_text(col("source"));
+  o.licence = s.column_text(col("licence"));
+  o.mesh_path = s.column_text(col("mesh_path"));
+  o.units = s.column_text(col("units"));
+  o.fit_max_length = s.column_double(col("fit_max_length"));
+  o.tags = parse_tags(s.column_text(col("tags")));
+  o.input_hash = s.column_text(col("input_hash"));
+  o.model_hash = s.column_text(col("model_hash"));
+  o.extent = {s.column_double(col("extent_x")), s.column_double(col("extent_y")),
+              s.column_double(col("extent_z"))};
+  o.surface_area = s.column_double(col("surface_area"));
+  const auto count = [&](const char* name, std::int64_t max, std::size_t& out) -> Status {
+    const int c = col(name);
     const std::int64_t v = s.column_int(c);
     if (s.column_type(c) != SQLITE_INTEGER || v < 0 || v > max)
       return make_error(path, where,
-                        detail::object_columns()[static_cast<std::size_t>(c)] +
-                            ": expected an integer in 0.." + std::to_string(max));
+                        std::string(name) + ": expected an integer in 0.." + std::to_string(max));
     out = static_cast<std::size_t>(v);
     return ok_status();
   };
-  if (Status st = count(13, 1LL << 40, o.triangles); !st) return st.error();
-  o.coverage = s.column_double(14);
-  o.scan_iterations = static_cast<int>(std::clamp<std::int64_t>(s.column_int(15), 0, 1 << 30));
-  o.scan_hits = static_cast<int>(std::clamp<std::int64_t>(s.column_int(16), 0, 1LL << 30));
-  if (Status st = count(17, detail::kMaxFinePoints, o.fine_count); !st) return st.error();
-  if (Status st = count(18, detail::kMaxCoarsePoints, o.coarse_count); !st) return st.error();
-  if (Status st = count(19, detail::kMaxCoarsePoints, o.feature_count); !st) return st.error();
+  if (Status st = count("triangles", 1LL << 40, o.triangles); !st) return st.error();
+  o.coverage = s.column_double(col("coverage"));
+  o.reachable = s.column_double(col("reachable"));
+  o.coverage_of_reachable = s.column_double(col("coverage_of_reachable"));
+  o.scan_iterations =
+      static_cast<int>(std::clamp<std::int64_t>(s.column_int(col("scan_iterations")), 0, 1 << 30));
+  o.scan_hits = static_cast<int>(std::clamp<std::int64_t>(s.column_int(col("scan_hits")), 0, 1LL << 30));
+  if (Status st = count("fine_count", detail::kMaxFinePoints, o.fine_count); !st) return st.error();
+  if (Status st = count("coarse_count", detail::kMaxCoarsePoints, o.coarse_count); !st) return st.error();
+  if (Status st = count("feature_count", detail::kMaxCoarsePoints, o.feature_count); !st) return st.error();
   if (o.feature_count != o.coarse_count)
     return make_error(path, where,
                       "feature_count " + std::to_string(o.feature_count) + " != coarse_count " +
                           std::to_string(o.coarse_count));
-  o.times = parse_times(s.column_text(20));
-  if (!o.extent.allFinite() || !std::isfinite(o.coverage) || o.coverage < 0.0 || o.coverage > 1.0)
-    return make_error(path, where, "extent or coverage out of range");
+  o.times = parse_times(s.column_text(col("timings")));
+  const auto share = [](double v) { return std::isfinite(v) && v >= 0.0 && v <= 1.0; };
+  if (!o.extent.allFinite() || !share(o.coverage) || !share(o.reachable) || !share(o.coverage_of_reachable))
+    return make_error(path, where, "extent, coverage, reachable or coverage_of_reachable out of range");
   return o;
 }
 
@@ -134,7 +141,7 @@ Result<DatabaseInfo> read_info(sqlite3* db, const std::string& path, bool with_o
   if (count.column_int(0) > detail::kMaxObjects)
     return make_error(path, "objects", "more than " + std::to_string(detail::kMaxObjects) + " objects");
   std::vector<std::string> cols(detail::object_columns().begin(),
-                                detail::object_columns().begin() + kInfoColumns);
+                                detail::object_columns().begin() + col("fine_points"));
   Stmt s(db, "SELECT " + detail::columns_csv(cols) + " FROM objects ORDER BY name");
   if (!s.valid()) return make_error(path, "objects", "cannot read: " + s.error());
   int rc = 0;
@@ -164,36 +171,45 @@ Status read_model(const Stmt& s, const std::string& path, const ObjectInfo& info
     out = std::move(*v);
     return ok_status();
   };
-  if (Status st = points(30, info.fine_count, "fine_points", m.fine_points); !st) return st;
-  if (Status st = points(31, info.fine_count, "fine_normals", m.fine_normals); !st) return st;
-  if (Status st = points(32, info.coarse_count, "coarse_points", m.coarse_points); !st) return st;
-  if (Status st = points(33, info.coarse_count, "coarse_normals", m.coarse_normals); !st) return st;
-  auto f = decode_features(s.column_blob(34), info.feature_count);
+  if (Status st = points(col("fine_points"), info.fine_count, "fine_points", m.fine_points); !st) return st;
+  if (Status st = points(col("fine_normals"), info.fine_count, "fine_normals", m.fine_normals); !st)
+    return st;
+  if (Status st = points(col("coarse_points"), info.coarse_count, "coarse_points", m.coarse_points); !st)
+    return st;
+  if (Status st = points(col("coarse_normals"), info.coarse_count, "coarse_normals", m.coarse_normals); !st)
+    return st;
+  const int features_col = col("features");
+  auto f = decode_features(s.column_blob(features_col), info.feature_count);
   if (!f)
-    return blob_error("features", std::to_string(s.column_blob(34).size()) + " bytes, expected " +
+    return blob_error("features", std::to_string(s.column_blob(features_col).size()) + " bytes, expected " +
                                       std::to_string(info.feature_count * 132) +
                                       " (N x 33 float32), all finite");
   m.features = std::move(*f);
 
   geometry::DistanceFieldParams dp;
-  dp.resolution = s.column_double(21);
-  dp.margin = s.column_double(22);
-  dp.max_distance = s.column_double(23);
-  const Eigen::Vector3d origin(s.column_double(24), s.column_double(25), s.column_double(26));
-  const std::int64_t nx = s.column_int(27), ny = s.column_int(28), nz = s.column_int(29);
+  dp.resolution = s.column_double(col("df_resolution"));
+  dp.margin = s.column_double(col("df_margin"));
+  dp.max_distance = s.column_double(col("df_max_distance"));
+  const Eigen::Vector3d origin(s.column_double(col("df_origin_x")), s.column_double(col("df_origin_y")),
+                               s.column_double(col("df_origin_z")));
+  const std::int64_t nx = s.column_int(col("df_nx")), ny = s.column_int(col("df_ny")),
+                     nz = s.column_int(col("df_nz"));
   if (nx < 0 || ny < 0 || nz < 0 || nx > 65536 || ny > 65536 || nz > 65536 ||
       nx * ny * nz > detail::kMaxFieldCells || !(dp.resolution > 0.0) || !(dp.max_distance > 0.0) ||
       !origin.allFinite())
     return blob_error("df_nx/df_ny/df_nz", "distance-field header out of range");
-  auto values = decode_u16(s.column_blob(35), static_cast<std::size_t>(nx * ny * nz));
+  const int values_col = col("df_values");
+  auto values = decode_u16(s.column_blob(values_col), static_cast<std::size_t>(nx * ny * nz));
   if (!values)
-    return blob_error("df_values", std::to_string(s.column_blob(35).size()) + " bytes, expected " +
+    return blob_error("df_values", std::to_string(s.column_blob(values_col).size()) + " bytes, expected " +
                                        std::to_string(nx * ny * nz * 2) + " (nx*ny*nz uint16)");
   if (!m.distance_field.assign(
           dp, origin, Eigen::Vector3i(static_cast<int>(nx), static_cast<int>(ny), static_cast<int>(nz)),
           std::move(*values)))
     return blob_error("df_values", "inconsistent distance field");
   m.coverage = info.coverage;
+  m.reachable = info.reachable;
+  m.coverage_of_reachable = info.coverage_of_reachable;
   m.scan_iterations = info.scan_iterations;
   m.scan_hits = info.scan_hits;
   m.extent = info.extent;

@@ -3,6 +3,7 @@
 #include <array>
 #include <climits>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -66,14 +67,24 @@ std::string last_error(sqlite3* db) { return db == nullptr ? "out of memory" : s
 const std::vector<std::string>& object_columns() {
   static const std::vector<std::string> c = {
       "name", "source", "licence", "mesh_path", "units", "fit_max_length", "tags", "input_hash", "model_hash",
-      "extent_x", "extent_y", "extent_z", "surface_area", "triangles", "coverage", "scan_iterations",
-      "scan_hits", "fine_count", "coarse_count", "feature_count", "timings",
+      "extent_x", "extent_y", "extent_z", "surface_area", "triangles", "coverage", "reachable",
+      "coverage_of_reachable", "scan_iterations", "scan_hits", "fine_count", "coarse_count", "feature_count",
+      "timings",
       // distance field header
       "df_resolution", "df_margin", "df_max_distance", "df_origin_x", "df_origin_y", "df_origin_z", "df_nx",
       "df_ny", "df_nz",
       // blobs
       "fine_points", "fine_normals", "coarse_points", "coarse_normals", "features", "df_values"};
   return c;
+}
+
+int object_column(std::string_view name) {
+  const auto& c = object_columns();
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (c[i] == name) return static_cast<int>(i);
+  std::fprintf(stderr, "internal error: no objects column %.*s\n", static_cast<int>(name.size()),
+               name.data());
+  std::abort();
 }
 
 const std::vector<std::string>& part_columns() {
@@ -97,7 +108,8 @@ CREATE TABLE objects (
   units TEXT NOT NULL, fit_max_length REAL NOT NULL, tags TEXT NOT NULL,
   input_hash TEXT NOT NULL, model_hash TEXT NOT NULL,
   extent_x REAL NOT NULL, extent_y REAL NOT NULL, extent_z REAL NOT NULL, surface_area REAL NOT NULL,
-  triangles INTEGER NOT NULL, coverage REAL NOT NULL, scan_iterations INTEGER NOT NULL,
+  triangles INTEGER NOT NULL, coverage REAL NOT NULL, reachable REAL NOT NULL,
+  coverage_of_reachable REAL NOT NULL, scan_iterations INTEGER NOT NULL,
   scan_hits INTEGER NOT NULL, fine_count INTEGER NOT NULL, coarse_count INTEGER NOT NULL,
   feature_count INTEGER NOT NULL, timings TEXT NOT NULL,
   df_resolution REAL NOT NULL, df_margin REAL NOT NULL, df_max_distance REAL NOT NULL,
@@ -220,6 +232,18 @@ Status check_table(sqlite3* db, const std::string& path, const char* table,
 
 }  // namespace
 
+bool is_older_format(const std::string& path) {
+  if (!check_header(path)) return false;
+  std::array<unsigned char, 100> h{};
+  std::ifstream in(path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()));
+  if (in.gcount() < 100) return false;
+  // PRAGMA user_version is the big-endian 4-byte integer at offset 60 of the header.
+  const std::uint32_t v = (std::uint32_t{h[60]} << 24) | (std::uint32_t{h[61]} << 16) |
+                          (std::uint32_t{h[62]} << 8) | std::uint32_t{h[63]};
+  return v >= 1 && v < static_cast<std::uint32_t>(kFormatVersion);
+}
+
 Result<DbHandle> open_untrusted(const std::string& path) {
   if (Status s = check_header(path); !s) return s.error();
   sqlite3* raw = nullptr;
@@ -246,6 +270,13 @@ Result<DbHandle> open_untrusted(const std::string& path) {
   if (*version < 1)
     return make_error(path, "",
                       "database format " + std::to_string(*version) + " is not a Haptoscope format");
+  if (*version < kFormatVersion)
+    return make_error(path, "",
+                      "written by an older Haptoscope (database format " + std::to_string(*version) + " < " +
+                          std::to_string(kFormatVersion) +
+                          ": format 2 adds the reachable surface and its coverage); rebuild it with "
+                          "haptoscope db build ... --out " +
+                          path + " (the old file is replaced)");
   if (Status s = check_table(db.get(), path, "meta", {"key", "value"}); !s) return s.error();
   if (Status s = check_table(db.get(), path, "objects", object_columns()); !s) return s.error();
   if (Status s = check_table(db.get(), path, "parts", part_columns()); !s) return s.error();

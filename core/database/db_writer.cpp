@@ -19,9 +19,13 @@ std::string placeholders(std::size_t n) {
 }
 
 std::string times_json(const StageTimes& t) {
-  nlohmann::ordered_json j = {{"load", t.load},         {"scan", t.scan},
-                              {"merge", t.merge},       {"normals", t.normals},
-                              {"features", t.features}, {"distance_field", t.distance_field},
+  nlohmann::ordered_json j = {{"load", t.load},
+                              {"reach", t.reach},
+                              {"scan", t.scan},
+                              {"merge", t.merge},
+                              {"normals", t.normals},
+                              {"features", t.features},
+                              {"distance_field", t.distance_field},
                               {"write", t.write}};
   return j.dump();
 }
@@ -78,6 +82,8 @@ Status DbWriter::add(const ObjectInfo& o, const ObjectModel& m) {
   real(m.surface_area);
   integer(static_cast<std::int64_t>(m.triangles));
   real(m.coverage);
+  real(m.reachable);
+  real(m.coverage_of_reachable);
   integer(m.scan_iterations);
   integer(m.scan_hits);
   integer(static_cast<std::int64_t>(m.fine_points.size()));

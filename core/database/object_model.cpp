@@ -31,6 +31,7 @@ class Stopwatch {
 
 StageTimes& StageTimes::operator+=(const StageTimes& o) {
   load += o.load;
+  reach += o.reach;
   scan += o.scan;
   merge += o.merge;
   normals += o.normals;
@@ -51,14 +52,27 @@ ObjectModel build_object_model(const sim::Mesh& mesh, const DatabaseParams& para
   m.triangles = mesh.triangles.size();
   Stopwatch clock;
 
-  stage("scan");
-  const geometry::Cloud samples =
-      coverage_samples(mesh, params.coverage_samples, derive_seed(seed, kPurposeCoverage, 0));
+  // The reachable surface first: it decides where the aimed escape views look (docs/database.md).
+  stage("reachability");
+  const std::vector<sim::SurfaceSample> surface =
+      coverage_surface_samples(mesh, params.coverage_samples, derive_seed(seed, kPurposeCoverage, 0));
+  geometry::Cloud samples;
+  samples.reserve(surface.size());
+  for (const auto& s : surface) samples.push_back(s.point);
   AutonomousScan scan;
+  std::vector<std::uint8_t> reachable;
   {
     const sim::RayCaster caster(mesh);
+    const Reachability reach(caster, surface, scan_sphere(mesh, params.scan), params.reach_viewpoints,
+                             params.reach_coarse_viewpoints, params.reach_local_viewpoints,
+                             params.reach_tolerance);
+    reachable = reach.mask();
+    m.reachable = reach.share();
+    m.times.reach = clock.lap();
+    stage("scan");
     CoverageTracker tracker(samples, params.coverage_distance);
-    scan = scan_autonomously(caster, params.scan, tracker, seed);
+    tracker.set_eligible(reachable);
+    scan = scan_autonomously(caster, params.scan, tracker, seed, &reach);
   }
   m.scan_iterations = static_cast<int>(scan.iterations.size());
   m.scan_hits = static_cast<int>(scan.points.size());
@@ -71,7 +85,18 @@ ObjectModel build_object_model(const sim::Mesh& mesh, const DatabaseParams& para
   m.fine_points = fine.points;
   m.coarse_points = coarse.points;
   const geometry::KdTree fine_tree(fine.points);
-  m.coverage = coverage_share(samples, fine_tree, params.coverage_distance);
+  {
+    const std::vector<std::uint8_t> covered = covered_samples(samples, fine_tree, params.coverage_distance);
+    std::size_t n_covered = 0, n_reachable = 0, n_both = 0;
+    for (std::size_t i = 0; i < covered.size(); ++i) {
+      n_covered += covered[i];
+      n_reachable += reachable[i];
+      n_both += covered[i] & reachable[i];
+    }
+    m.coverage = samples.empty() ? 0.0 : static_cast<double>(n_covered) / static_cast<double>(samples.size());
+    m.coverage_of_reachable =
+        n_reachable == 0 ? 0.0 : static_cast<double>(n_both) / static_cast<double>(n_reachable);
+  }
   m.times.merge = clock.lap();
 
   // Normals by PCA on the fine cloud: at a 2 mm leaf the 7 mm radius holds ~40 neighbours, at 5 mm

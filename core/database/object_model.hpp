@@ -16,11 +16,11 @@ namespace haptoscope::database {
 
 // Wall-clock seconds per build stage (not part of the content hash: they vary between runs).
 struct StageTimes {
-  double load = 0.0, scan = 0.0, merge = 0.0, normals = 0.0, features = 0.0, distance_field = 0.0,
-         write = 0.0;
+  double load = 0.0, reach = 0.0, scan = 0.0, merge = 0.0, normals = 0.0, features = 0.0,
+         distance_field = 0.0, write = 0.0;
   StageTimes& operator+=(const StageTimes& o);
   [[nodiscard]] double total() const {
-    return load + scan + merge + normals + features + distance_field + write;
+    return load + reach + scan + merge + normals + features + distance_field + write;
   }
 };
 
@@ -31,7 +31,10 @@ struct ObjectModel {
   std::vector<Eigen::Vector3d> coarse_normals;
   std::vector<features::Fpfh> features;
   geometry::DistanceField distance_field;
-  double coverage = 0.0;  // share of the mesh area within coverage_distance of a fine point
+  double coverage = 0.0;   // share of the mesh area within coverage_distance of a fine point
+  double reachable = 0.0;  // share of the mesh area that a scanner outside the object can see
+  // Share of the reachable area within coverage_distance of a fine point (the coverage target's figure).
+  double coverage_of_reachable = 0.0;
   int scan_iterations = 0;
   int scan_hits = 0;
   Eigen::Vector3d extent = Eigen::Vector3d::Zero();  // bounding-box sides of the mesh (m)
@@ -40,7 +43,8 @@ struct ObjectModel {
   StageTimes times;
 };
 
-// Reports each stage as it starts ("scan", "merge", "normals", "features", "distance field").
+// Reports each stage as it starts ("reachability", "scan", "merge", "normals", "features",
+// "distance field").
 using StageCallback = std::function<void(const char* stage)>;
 
 // Builds the model of a loaded mesh (object frame). `seed` drives every random stream.

@@ -70,7 +70,7 @@ TEST_F(CliDbTest, BuildWithABrokenMeshBuildsTheOthersAndFails) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output, nullptr, false);
   ASSERT_TRUE(j.is_object()) << r.output;
-  EXPECT_EQ(j["format_version"], 1);
+  EXPECT_EQ(j["format_version"], 2);
   EXPECT_EQ(j["content_hash"].get<std::string>().size(), 64u);
   EXPECT_TRUE(j["params"].is_object());
   EXPECT_DOUBLE_EQ(j["params"]["feature_radius"].get<double>(), 0.010);
@@ -81,6 +81,8 @@ TEST_F(CliDbTest, BuildWithABrokenMeshBuildsTheOthersAndFails) {
   EXPECT_GT(block["fine_points"].get<int>(), 1000);
   EXPECT_EQ(block["features"], block["coarse_points"]);
   EXPECT_GE(block["coverage"].get<double>(), 0.98);
+  EXPECT_GE(block["reachable"].get<double>(), 0.99);
+  EXPECT_GE(block["coverage_of_reachable"].get<double>(), 0.98);
   EXPECT_FALSE(block["source"].get<std::string>().empty());
   EXPECT_EQ(j["objects"][1]["name"], "slab");
 

@@ -85,6 +85,9 @@ TEST_F(DatabaseStorage, EveryBlobRoundTripsAndTheFieldMatchesExactDistances) {
     // every blob came back bit for bit.
     EXPECT_EQ(model_hash(o.model), o.info.model_hash) << o.info.name;
     EXPECT_GE(o.info.coverage, 0.98) << o.info.name;
+    EXPECT_GE(o.info.reachable, 0.99) << o.info.name;  // convex: everything is reachable
+    EXPECT_GE(o.info.coverage_of_reachable, 0.98) << o.info.name;
+    EXPECT_EQ(o.model.coverage_of_reachable, o.info.coverage_of_reachable);
     EXPECT_EQ(o.fine_tree.points().size(), o.model.fine_points.size());
     total_features += o.model.features.size();
     // Stored field == a field built again from the loaded fine cloud.
@@ -128,6 +131,8 @@ TEST_F(DatabaseStorage, TwoBuildsAreBitIdentical) {
     EXPECT_EQ(da.objects[i].model.features, dbb.objects[i].model.features);
     EXPECT_EQ(da.objects[i].model.distance_field.values(), dbb.objects[i].model.distance_field.values());
     EXPECT_EQ(da.objects[i].info.model_hash, dbb.objects[i].info.model_hash);
+    EXPECT_EQ(da.objects[i].info.reachable, dbb.objects[i].info.reachable);
+    EXPECT_EQ(da.objects[i].info.coverage_of_reachable, dbb.objects[i].info.coverage_of_reachable);
   }
 }
 
@@ -262,6 +267,22 @@ TEST_F(DatabaseStorage, LoadErrorsNameTheFileAndTheProblem) {
   e = error_of(path("newer.hdb"));
   EXPECT_NE(e.find("newer"), std::string::npos) << e;
   EXPECT_NE(e.find("newer.hdb"), std::string::npos) << e;
+  // An older format (1: before the reachable surface) is refused with a request to rebuild, and a
+  // build over it replaces it.
+  fs::copy_file(good, path("older.hdb"));
+  exec_sql(path("older.hdb"), "PRAGMA user_version = 1;");
+  e = error_of(path("older.hdb"));
+  EXPECT_NE(e.find("older.hdb"), std::string::npos) << e;
+  EXPECT_NE(e.find("older Haptoscope (database format 1 < 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("rebuild"), std::string::npos) << e;
+  {
+    auto rebuilt = build_database({box_input()}, test_params(), path("older.hdb"));
+    ASSERT_TRUE(rebuilt.ok()) << rebuilt.error().message;
+    EXPECT_EQ(rebuilt->built, 1u);
+    auto info = read_database_info(path("older.hdb"));
+    ASSERT_TRUE(info.ok()) << info.error().message;
+    EXPECT_EQ(info->format_version, 2);
+  }
   // Truncated.
   {
     std::ifstream in(good, std::ios::binary);

@@ -9,6 +9,7 @@
 #include "core/database/coverage.hpp"
 #include "core/database/object_model.hpp"
 #include "core/database/range_scanner.hpp"
+#include "core/database/reachability.hpp"
 #include "core/database/scan_merge.hpp"
 #include "core/geometry/kd_tree.hpp"
 #include "core/sim/mesh_primitives.hpp"
@@ -75,6 +76,65 @@ TEST_P(FullScanCoverage, ReachesTheTargetAndOneScanDoesNot) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SphereAndCube, FullScanCoverage, ::testing::Values(0, 1));
+
+// An 8 cm box with a closed 4 cm box inside it (an inner shell no outside view can reach).
+sim::Mesh nested_boxes() {
+  sim::Mesh outer = sim::make_box({0.08, 0.08, 0.08});
+  const sim::Mesh inner = sim::make_box({0.04, 0.04, 0.04});
+  const auto offset = static_cast<int>(outer.vertices.size());
+  outer.vertices.insert(outer.vertices.end(), inner.vertices.begin(), inner.vertices.end());
+  for (const auto& t : inner.triangles)
+    outer.triangles.emplace_back(t[0] + offset, t[1] + offset, t[2] + offset);
+  return outer;
+}
+
+double reachable_share(const sim::Mesh& mesh, const DatabaseParams& p) {
+  const sim::RayCaster caster(mesh);
+  const Reachability reach(caster, coverage_surface_samples(mesh, p.coverage_samples, 11),
+                           scan_sphere(mesh, p.scan), p.reach_viewpoints, p.reach_coarse_viewpoints,
+                           p.reach_local_viewpoints, p.reach_tolerance);
+  return reach.share();
+}
+
+TEST(Reachability, ViewpointDirectionsAreUnitAndSpread) {
+  const auto d = viewpoint_directions(256);
+  ASSERT_EQ(d.size(), 256u);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& u : d) {
+    EXPECT_NEAR(u.norm(), 1.0, 1e-12);
+    sum += u;
+  }
+  EXPECT_LT(sum.norm() / 256.0, 0.05);  // area-uniform: no preferred side
+}
+
+TEST(Reachability, AClosedCubeIsReachableEverywhere) {
+  EXPECT_GE(reachable_share(sim::make_box({0.08, 0.08, 0.08}), fast_params()), 0.995);
+}
+
+TEST(Reachability, AnInnerShellIsNotReachable) {
+  // Analytic: the outer box's share of the total area, 6 * 8^2 / (6 * 8^2 + 6 * 4^2) = 0.8.
+  EXPECT_NEAR(reachable_share(nested_boxes(), fast_params()), 0.8, 0.01);
+}
+
+TEST(Reachability, FullScanOfNestedBoxesCoversTheReachableSurface) {
+  const ObjectModel m = build_object_model(nested_boxes(), fast_params(), 42);
+  EXPECT_NEAR(m.coverage, 0.8, 0.02);  // the raw figure is capped by the hidden inner box
+  EXPECT_NEAR(m.reachable, 0.8, 0.01);
+  EXPECT_GE(m.coverage_of_reachable, 0.98) << "after " << m.scan_iterations << " scans";
+}
+
+TEST(Reachability, TrackerAimsOnlyAtEligibleSamples) {
+  const geometry::Cloud samples = {{0.0, 0.0, 0.0}, {0.1, 0.0, 0.0}, {0.2, 0.0, 0.0}};
+  CoverageTracker tracker(samples, 0.002);
+  tracker.set_eligible({0, 1, 0});
+  Rng rng(5);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(tracker.random_uncovered(rng), std::optional<std::size_t>(1));
+  EXPECT_NEAR(tracker.gain({{0.1, 0.0, 0.0}, {0.2, 0.0, 0.0}}), 1.0, 1e-12);  // counts eligible only
+  tracker.add({{0.1, 0.0, 0.0}});
+  EXPECT_FALSE(tracker.random_uncovered(rng).has_value());
+  EXPECT_NEAR(tracker.eligible_share(), 1.0, 1e-12);
+  EXPECT_NEAR(tracker.share(), 1.0 / 3.0, 1e-12);
+}
 
 TEST(ScanMerge, NormalsPointTowardsTheScanner) {
   const sim::Mesh sphere = sim::make_icosphere(0.05, 4);
