@@ -1,0 +1,167 @@
+// "bricpsf-movable": BRICPSF for movable objects (METHOD.md §7, thesis §5.5). No shared cumulative
+// cloud and no free space: each hypothesis carries its own map PC^k_cum,t (world frame). Per valid step:
+//   motion estimate: ICP of PC_new,t onto the object at T_k gives dT (limited, see movable_icp());
+//   T_k <- dT T_k; map <- voxel_grid_filter(dT map ∪ PC_new,t, voxel_leaf);
+//   Eq 5.5 weight: penalty_pts * penalty_icp * wt_cont(map vs object at the new pose);
+//   new hypotheses: Batch RANSAC on PC_new,t (N = num_triplets_movable, penalty_icp = 1, map = PC_new,t
+//   voxel-filtered); the state keeps the best round(Psi np) evolved and np - round(Psi np) new.
+// Eq 5.6's pts_min / pts_max are taken over every hypothesis weighed this step (the evolved state and
+// the np best new ones), so the weights that decide the resampling are the weights reported.
+// Near-identical evolved hypotheses keep only the oldest, as in bricpsf (hypothesis_state.hpp).
+// A step with no more than min_valid_points new points, or StepInput::valid false, keeps the state
+// (the object is taken as not moved); its history records the step unchanged.
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/geometry/voxel_grid.hpp"
+#include "core/recognition/hypothesis_state.hpp"
+
+namespace haptoscope::recognition::detail {
+namespace {
+
+// ICP for the motion estimate: the object may move up to max_motion / max_motion_rotation per step
+// and the hypothesis pose may need correcting on top of that, and Eq 5.5 penalises estimates beyond
+// twice the maximum motion — so the ICP limit is three times the maximum motion (the penalty band
+// (2x, 3x] stays reachable), and pairs are accepted up to at least the maximum motion.
+IcpParams movable_icp(const RecognitionParams& p) {
+  IcpParams icp = icp_params(p);
+  icp.max_translation = 3.0 * p.max_motion;
+  icp.max_rotation = std::min(std::numbers::pi, 3.0 * p.max_motion_rotation);
+  icp.max_correspondence_distance = std::max(icp.max_correspondence_distance, p.max_motion);
+  return icp;
+}
+
+class BricpsfMovable final : public Recognizer {
+ public:
+  BricpsfMovable(const database::Database& db, const RecognitionParams& params, std::uint64_t seed)
+      : db_(db), params_(params), ransac_params_(params), base_(base_seed(seed, params)) {
+    ransac_params_.use_free_space = false;  // §5.5: free space is not used
+    ransac_params_.num_triplets = params.num_triplets_movable;
+    eval_ = evaluation_params(ransac_params_);
+    icp_ = movable_icp(params);
+  }
+
+  StepOutput step(const StepInput& input, const std::atomic<bool>* cancel) override {
+    const auto t0 = Clock::now();
+    StepOutput out;
+    out.step = input.step;
+    const bool enough =
+        input.new_points != nullptr && static_cast<int>(input.new_points->size()) > params_.min_valid_points;
+    if (!input.valid || !enough) {  // invalid step: the state stays (history records the step)
+      record_step(state_, input.step, ids_);
+      return finish(out, t0);
+    }
+    const geometry::Cloud& pc_new = *input.new_points;
+
+    // Motion estimate and map update of every hypothesis.
+    std::vector<TrackedHypothesis> evolved = state_;
+    std::vector<double> pen_icp(evolved.size(), 1.0), icp_ms(evolved.size(), 0.0),
+        eval_ms(evolved.size(), 0.0);
+    const bool done = parallel_for(static_cast<int>(evolved.size()), cancel, [&](int i) {
+      const auto k = static_cast<std::size_t>(i);
+      TrackedHypothesis& th = evolved[k];
+      Hypothesis& h = th.hypothesis;
+      const database::DatabaseObject& object = db_.objects[static_cast<std::size_t>(h.object)];
+      const auto ta = Clock::now();
+      const IcpResult r = align_icp(pc_new, object.fine_tree, h.T_world_object, icp_);
+      pen_icp[k] = icp_penalty(h.T_world_object, r.T_world_object, params_.max_motion,
+                               params_.max_motion_rotation, params_.penalty_icp);
+      h.T_world_object = r.T_world_object;  // T_k <- dT T_k
+      geometry::Cloud merged;
+      merged.reserve(th.map.size() + pc_new.size());
+      for (const geometry::Vec3& p : th.map) merged.push_back(r.correction * p);  // dT map
+      merged.insert(merged.end(), pc_new.begin(), pc_new.end());                  // ∪ PC_new
+      th.map = geometry::voxel_grid_filter(merged, params_.voxel_leaf);
+      const auto tb = Clock::now();
+      h.evaluation = evaluate(h.T_world_object, th.map, {}, object.model.distance_field, eval_);  // Eq 5.2
+      h.origin = HypothesisOrigin::evolved;
+      icp_ms[k] = std::chrono::duration<double, std::milli>(tb - ta).count();
+      eval_ms[k] = ms_since(tb);
+      HypothesisStepRecord record;
+      record.step = input.step;
+      record.icp_correction = r.correction;
+      th.history.push_back(record);
+    });
+    for (std::size_t k = 0; k < evolved.size(); ++k) {
+      out.times.icp_ms += icp_ms[k];
+      out.times.evaluation_ms += eval_ms[k];
+    }
+    if (!done) return cancelled(out, t0);
+
+    // New hypotheses from Batch RANSAC on PC_new,t; their map is PC_new,t.
+    const geometry::Cloud no_free;
+    RansacRun run = run_ransac({pc_new, no_free, input.viewpoints}, db_, ransac_params_,
+                               ransac_seed(base_, input.step), cancel, out.times);
+    if (run.stats.cancelled) return cancelled(out, t0);
+    const auto te = Clock::now();
+    std::vector<TrackedHypothesis> fresh =
+        as_tracked(std::move(run.hypotheses), input.step, static_cast<std::size_t>(params_.num_hypotheses));
+    const geometry::Cloud new_map = geometry::voxel_grid_filter(pc_new, params_.voxel_leaf);
+    for (TrackedHypothesis& th : fresh) {
+      th.map = new_map;
+      const database::DatabaseObject& object = db_.objects[static_cast<std::size_t>(th.hypothesis.object)];
+      th.hypothesis.evaluation =
+          evaluate(th.hypothesis.T_world_object, th.map, {}, object.model.distance_field, eval_);
+    }
+
+    // Eq 5.6 over all hypotheses weighed this step, then Eq 5.5.
+    std::vector<int> sizes;
+    sizes.reserve(evolved.size() + fresh.size());
+    for (const auto& th : evolved) sizes.push_back(static_cast<int>(th.map.size()));
+    for (const auto& th : fresh) sizes.push_back(static_cast<int>(th.map.size()));
+    const std::vector<double> pen_pts =
+        points_penalties(sizes, params_.penalty_pts_min, params_.penalty_pts_max);
+    const auto weigh = [](Hypothesis& h, double penalty_pts, double penalty_icp) {
+      Evaluation& ev = h.evaluation;
+      ev.weight = movable_weight(penalty_pts, penalty_icp, ev.wt_cont);  // Eq 5.5
+      ev.log_weight = std::log(ev.weight);  // wt_cont >= e^-1 (Eq 4.1 errors <= 1): no underflow
+    };
+    for (std::size_t k = 0; k < evolved.size(); ++k) weigh(evolved[k].hypothesis, pen_pts[k], pen_icp[k]);
+    for (std::size_t k = 0; k < fresh.size(); ++k)
+      weigh(fresh[k].hypothesis, pen_pts[evolved.size() + k], 1.0);
+    out.times.evaluation_ms += ms_since(te);
+    evolved = drop_near_duplicates(std::move(evolved));  // see hypothesis_state.hpp (§5.3.1)
+    sort_ranked(fresh);
+
+    const Split split = psi_split(params_);
+    std::vector<TrackedHypothesis> next =
+        resample(std::move(evolved), split.evolved, std::move(fresh), split.fresh);
+    record_step(next, input.step, ids_);
+    state_ = std::move(next);
+    return finish(out, t0);
+  }
+
+  Method method() const override { return Method::bricpsf_movable; }
+
+ private:
+  StepOutput& finish(StepOutput& out, Clock::time_point t0) {
+    out.ranked = state_;
+    out.times.total_ms = ms_since(t0);
+    return out;
+  }
+  // A cancelled step keeps the previous state.
+  StepOutput cancelled(StepOutput& out, Clock::time_point t0) {
+    out.cancelled = true;
+    return finish(out, t0);
+  }
+
+  const database::Database& db_;
+  RecognitionParams params_;
+  RecognitionParams ransac_params_;  // free space off, N = num_triplets_movable
+  EvaluationParams eval_;
+  IcpParams icp_;
+  std::uint64_t base_;
+  IdCounter ids_;
+  std::vector<TrackedHypothesis> state_;
+};
+
+}  // namespace
+
+std::unique_ptr<Recognizer> make_bricpsf_movable(const database::Database& db,
+                                                 const RecognitionParams& params, std::uint64_t seed) {
+  return std::make_unique<BricpsfMovable>(db, params, seed);
+}
+
+}  // namespace haptoscope::recognition::detail

@@ -1,0 +1,180 @@
+#include "core/recognition/hypothesis_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <thread>
+
+#include "core/common/rng.hpp"
+
+namespace haptoscope::recognition::detail {
+
+std::uint64_t base_seed(std::uint64_t seed, const RecognitionParams& params) {
+  const std::uint64_t hash = std::stoull(params_hash(params), nullptr, 16);
+  return seed ^ mix64(hash);
+}
+
+std::uint64_t ransac_seed(std::uint64_t base, int step) {
+  return derive_seed(base, kRansacStepPurpose, static_cast<std::uint64_t>(step));
+}
+
+Split psi_split(const RecognitionParams& params) {
+  const int np = std::max(0, params.num_hypotheses);
+  const int evolved = std::clamp(static_cast<int>(std::lround(params.psi * np)), 0, np);
+  return {evolved, np - evolved};
+}
+
+void sort_ranked(std::vector<TrackedHypothesis>& hyps) {
+  std::sort(hyps.begin(), hyps.end(), [](const TrackedHypothesis& a, const TrackedHypothesis& b) {
+    return ranks_before(a.hypothesis, b.hypothesis);
+  });
+}
+
+namespace {
+bool near_identical(const Hypothesis& a, const Hypothesis& b) {
+  if (a.object != b.object) return false;
+  const geometry::Pose D = a.T_world_object.inverse(Eigen::Isometry) * b.T_world_object;
+  return D.translation().norm() < kSameTranslation && geometry::rotation_angle(D.linear()) < kSameRotation;
+}
+bool older(const Hypothesis& a, const Hypothesis& b) {  // unassigned ids (< 0) are the newest
+  if ((a.id < 0) != (b.id < 0)) return a.id >= 0;
+  return a.id < b.id;
+}
+}  // namespace
+
+std::vector<TrackedHypothesis> drop_near_duplicates(std::vector<TrackedHypothesis> sorted) {
+  std::vector<TrackedHypothesis> kept;
+  kept.reserve(sorted.size());
+  for (TrackedHypothesis& h : sorted) {
+    bool merged = false;
+    for (TrackedHypothesis& k : kept)
+      if (near_identical(k.hypothesis, h.hypothesis)) {
+        if (older(h.hypothesis, k.hypothesis)) k = std::move(h);
+        merged = true;
+        break;
+      }
+    if (!merged) kept.push_back(std::move(h));
+  }
+  sort_ranked(kept);
+  return kept;
+}
+
+std::vector<TrackedHypothesis> resample(std::vector<TrackedHypothesis> a, int quota_a,
+                                        std::vector<TrackedHypothesis> b, int quota_b) {
+  const auto na = static_cast<int>(a.size()), nb = static_cast<int>(b.size());
+  int take_a = std::min(quota_a, na), take_b = std::min(quota_b, nb);
+  take_a = std::min(na, take_a + (quota_b - take_b));                     // free slots of b go to a ...
+  take_b = std::min(nb, take_b + (quota_a + quota_b - take_a - take_b));  // ... and of a to b
+  std::vector<TrackedHypothesis> out;
+  out.reserve(static_cast<std::size_t>(take_a + take_b));
+  std::move(a.begin(), a.begin() + take_a, std::back_inserter(out));
+  std::move(b.begin(), b.begin() + take_b, std::back_inserter(out));
+  sort_ranked(out);
+  return out;
+}
+
+void record_step(std::vector<TrackedHypothesis>& ranked, int step, IdCounter& ids) {
+  for (std::size_t i = 0; i < ranked.size(); ++i) {
+    TrackedHypothesis& h = ranked[i];
+    if (h.hypothesis.id < 0) h.hypothesis.id = ids.take();
+    if (h.history.empty() || h.history.back().step != step) {
+      h.history.emplace_back();
+      h.history.back().step = step;
+    }
+    HypothesisStepRecord& r = h.history.back();
+    r.weight = h.hypothesis.evaluation.weight;
+    r.wt_cont = h.hypothesis.evaluation.wt_cont;
+    r.wt_free = h.hypothesis.evaluation.wt_free;
+    r.log_weight = h.hypothesis.evaluation.log_weight;
+    r.rank = static_cast<int>(i);
+  }
+}
+
+RansacRun run_ransac(const BatchRansacInput& input, const database::Database& db,
+                     const RecognitionParams& params, std::uint64_t seed, const std::atomic<bool>* cancel,
+                     StageTimes& times) {
+  RansacRun run;
+  run.hypotheses = batch_ransac(input, db, params, seed, cancel, &run.stats, kThreads);
+  add_ransac_times(times, run.stats);
+  return run;
+}
+
+bool refine_icp(std::vector<TrackedHypothesis>& hyps, const geometry::Cloud& contact,
+                const geometry::Cloud& free, const database::Database& db, const RecognitionParams& params,
+                int step, const std::atomic<bool>* cancel, StageTimes& times) {
+  const IcpParams icp = icp_params(params);
+  const EvaluationParams eval = evaluation_params(params);
+  const std::span<const geometry::Vec3> free_world =
+      params.use_free_space ? std::span<const geometry::Vec3>(free) : std::span<const geometry::Vec3>{};
+  std::vector<double> icp_ms(hyps.size(), 0.0), eval_ms(hyps.size(), 0.0);
+  const bool done = parallel_for(static_cast<int>(hyps.size()), cancel, [&](int i) {
+    TrackedHypothesis& th = hyps[static_cast<std::size_t>(i)];
+    Hypothesis& h = th.hypothesis;
+    const database::DatabaseObject& object = db.objects[static_cast<std::size_t>(h.object)];
+    const auto t0 = Clock::now();
+    const IcpResult r = align_icp(contact, object.fine_tree, h.T_world_object, icp);  // Algorithm 1 line 4
+    const auto t1 = Clock::now();
+    h.T_world_object = r.T_world_object;
+    h.evaluation = evaluate(h.T_world_object, contact, free_world, object.model.distance_field,
+                            eval);  // Algorithm 1 line 5 (Eq 5.1)
+    icp_ms[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    eval_ms[static_cast<std::size_t>(i)] = ms_since(t1);
+    HypothesisStepRecord record;
+    record.step = step;
+    record.icp_correction = r.correction;
+    th.history.push_back(record);
+  });
+  for (std::size_t i = 0; i < hyps.size(); ++i) {
+    times.icp_ms += icp_ms[i];
+    times.evaluation_ms += eval_ms[i];
+  }
+  return done;
+}
+
+std::vector<TrackedHypothesis> as_tracked(std::vector<Hypothesis> hyps, int step, std::size_t keep) {
+  if (hyps.size() > keep) hyps.resize(keep);
+  std::vector<TrackedHypothesis> out;
+  out.reserve(hyps.size());
+  for (Hypothesis& h : hyps) {
+    h.id = -1;
+    h.origin = HypothesisOrigin::ransac;
+    h.origin_step = step;
+    TrackedHypothesis t;
+    t.hypothesis = std::move(h);
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+bool parallel_for(int n, const std::atomic<bool>* cancel, const std::function<void(int)>& job) {
+  std::atomic<int> next{0};
+  std::atomic<bool> cancelled{false};
+  const auto worker = [&] {
+    for (;;) {
+      if (is_cancelled(cancel)) {
+        cancelled = true;
+        return;
+      }
+      const int i = next.fetch_add(1);
+      if (i >= n) return;
+      job(i);
+    }
+  };
+  const int threads = std::min(kThreads, n);
+  if (threads <= 1) {
+    worker();
+  } else {
+    std::vector<std::jthread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  }
+  return !cancelled.load();
+}
+
+void add_ransac_times(StageTimes& times, const BatchRansacStats& stats) {
+  times.features_ms += 1e3 * stats.features_s;
+  times.pruning_ms += 1e3 * stats.pruning_s;
+  times.ransac_ms += 1e3 * stats.registration_s;
+  times.evaluation_ms += 1e3 * stats.evaluation_s;
+}
+
+}  // namespace haptoscope::recognition::detail

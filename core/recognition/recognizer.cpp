@@ -1,0 +1,24 @@
+// make_recognizer (recognizer.hpp): the four methods of METHOD.md §4-§7.
+
+#include "core/recognition/recognizer.hpp"
+
+#include "core/recognition/hypothesis_state.hpp"
+
+namespace haptoscope::recognition {
+
+std::unique_ptr<Recognizer> make_recognizer(Method method, const database::Database& db,
+                                            const RecognitionParams& params, std::uint64_t seed) {
+  switch (method) {
+    case Method::batch_ransac:
+      return detail::make_batch_ransac(db, params, seed, false);
+    case Method::batch_ransac_icp:
+      return detail::make_batch_ransac(db, params, seed, true);
+    case Method::bricpsf:
+      return detail::make_bricpsf_static(db, params, seed);
+    case Method::bricpsf_movable:
+      return detail::make_bricpsf_movable(db, params, seed);
+  }
+  return nullptr;
+}
+
+}  // namespace haptoscope::recognition
