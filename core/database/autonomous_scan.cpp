@@ -121,7 +121,7 @@ AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams&
         // that sees it is known; otherwise up to 4 uncovered samples are tried (many may be hidden
         // for good: inner shells).
         std::optional<Eigen::Vector3d> sample, aimed;
-        for (int attempt = 0; (reach != nullptr || c % 2 == 1) && attempt < 4 && !aimed; ++attempt) {
+        for (int attempt = 0; c % 2 == 1 && attempt < 4 && !aimed; ++attempt) {
           const std::optional<std::size_t> index = tracker.random_uncovered(rng);
           if (!index) break;
           sample = tracker.sample(*index);

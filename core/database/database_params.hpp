@@ -34,7 +34,7 @@ struct ScanParams {
   int min_iterations = 8;   // never stop before this
   // Stop when the coverage gained over the last `patience` iterations is below min_gain (a share).
   int patience = 8;
-  double min_gain = 0.0005;
+  double min_gain = 0.0002;
   double wuc_leaf = 0.010;  // the WUC runs on the cumulative cloud voxel-filtered at this leaf (m)
 };
 
