@@ -20,6 +20,7 @@ constexpr const char* kUsage =
     "  session export   write the cumulative contact cloud of a step as PLY or PCD\n"
     "  db build         build or update an object database from meshes / a manifest\n"
     "  db info          summarise an object database (--json)\n"
+    "  run              recognise a session's object step by step, store the results (--help for flags)\n"
     "  features study   thesis §4.1 descriptor comparison: heat maps of FPFH, PFH, SHOT, Spin Images\n"
     "  --version        print the version\n";
 
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
   if (command == "session") return haptoscope::app::run_session(rest);
   if (command == "db") return haptoscope::app::run_db(rest);
   if (command == "features") return haptoscope::app::run_features(rest);
+  if (command == "run") return haptoscope::app::run_run(rest);
   std::fprintf(stderr, "haptoscope: unknown command \"%s\" (see: haptoscope --help)\n", command.c_str());
   return 2;
 }

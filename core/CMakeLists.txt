@@ -11,8 +11,9 @@ add_subdirectory(sim)
 add_subdirectory(exploration)
 add_subdirectory(recording)
 add_subdirectory(database)
+add_subdirectory(engine)
 
 add_library(haptoscope_core INTERFACE)
 target_link_libraries(haptoscope_core INTERFACE
   haptoscope_common haptoscope_assets haptoscope_geometry haptoscope_features haptoscope_recognition haptoscope_session haptoscope_sensor haptoscope_mapping haptoscope_sim
-  haptoscope_exploration haptoscope_recording haptoscope_database)
+  haptoscope_exploration haptoscope_recording haptoscope_database haptoscope_engine)

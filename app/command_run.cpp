@@ -1,0 +1,241 @@
+// haptoscope run: recognise the object of a session step by step (issue 4 §3) with the engine, store
+// the results in the session and print per step the top-1 object, the rank of the ground-truth
+// object, the pose error and the step time (or, with --json, one JSON object).
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "app/cli_args.hpp"
+#include "app/commands.hpp"
+#include "core/database/database.hpp"
+#include "core/engine/engine.hpp"
+#include "core/recognition/recognition_params.hpp"
+#include "core/session/session_store.hpp"
+
+namespace haptoscope::app {
+
+namespace {
+
+using recognition::Method;
+
+const std::vector<FlagSpec> kRunFlags = {
+    {"db", true, "DB: the object database (required)"},
+    {"method", true,
+     "batch-ransac|batch-ransac-icp|bricpsf|bricpsf-movable (default bricpsf, bricpsf-movable for movable "
+     "sessions)"},
+    {"params", true, "FILE.json: recognition parameters (keys as in METHOD.md; missing keys keep defaults)"},
+    {"set", true, "name=value: override one parameter (repeatable; applied after --params)"},
+    {"no-free-space", false, "evaluate without free space (use_free_space=false)"},
+    {"top", true, "K: hypotheses listed per step (text: under each step line; JSON: default all)"},
+    {"seed", true, "S: random seed (default: the session's seed)"},
+    {"json", false, "print one JSON object instead of text"},
+    {"help", false, "this text"},
+};
+
+constexpr const char* kSynopsis =
+    "haptoscope run SESSION --db DB [--method batch-ransac|batch-ransac-icp|bricpsf|bricpsf-movable] "
+    "[--params FILE.json] [--set name=value]... [--no-free-space] [--top K] [--seed S] [--json]";
+
+struct RunArgs {
+  std::string session_path, db_path;
+  std::optional<Method> method;
+  recognition::RecognitionParams params;
+  int top = -1;  // -1: JSON all, text only the top-1 line
+  std::optional<std::uint64_t> seed;
+  bool json = false;
+};
+
+Result<RunArgs> run_args_from(const ParsedArgs& a) {
+  RunArgs r;
+  if (a.positional.size() != 1)
+    return Error{a.positional.empty() ? "run: give one SESSION file"
+                                      : "run: unexpected argument \"" + a.positional[1] + "\""};
+  r.session_path = a.positional[0];
+  auto db = a.get("db");
+  if (!db) return Error{"run: --db DB is required"};
+  r.db_path = *db;
+  if (auto m = a.get("method")) {
+    Method method;
+    if (!recognition::parse_method(*m, method))
+      return Error{"--method: expected batch-ransac, batch-ransac-icp, bricpsf or bricpsf-movable, got \"" +
+                   *m + "\""};
+    r.method = method;
+  }
+  if (auto file = a.get("params")) {
+    auto loaded = recognition::load_params(*file);
+    if (!loaded) return loaded.error();
+    r.params = *loaded;
+  }
+  if (a.has("no-free-space")) r.params.use_free_space = false;
+  if (a.has("set"))
+    for (const std::string& assignment : a.flags.at("set"))
+      if (Status s = recognition::set_param(r.params, assignment); !s)
+        return Error{"--set: " + s.error().message};
+  if (Status s = recognition::validate(r.params); !s) return s.error();
+  if (auto t = a.get("top")) {
+    auto v = parse_integer(*t, "top");
+    if (!v) return v.error();
+    if (*v < 1 || *v > 100000) return Error{"--top: expected 1..100000, got " + *t};
+    r.top = static_cast<int>(*v);
+  }
+  if (auto s = a.get("seed")) {
+    auto v = parse_integer(*s, "seed");
+    if (!v) return v.error();
+    if (*v < 0) return Error{"--seed: expected a non-negative integer, got " + *s};
+    r.seed = static_cast<std::uint64_t>(*v);
+  }
+  r.json = a.has("json");
+  return r;
+}
+
+nlohmann::ordered_json matrix_json(const geometry::Pose& T) {
+  nlohmann::ordered_json m = nlohmann::ordered_json::array();
+  for (double v : geometry::to_row_major(T)) m.push_back(v);
+  return m;
+}
+
+void print_step_line(const engine::StepResult& r, bool has_gt, int top) {
+  char weight[32] = "-", rank[32] = "-", error[32] = "-";
+  const char* object = "(none)";
+  if (!r.hypotheses.empty()) {
+    object = r.object_names.front().c_str();
+    std::snprintf(weight, sizeof(weight), "%.4g", r.hypotheses.front().hypothesis.weight());
+  }
+  if (has_gt && r.metrics) {
+    if (r.metrics->true_rank >= 0)
+      std::snprintf(rank, sizeof(rank), "%d", r.metrics->true_rank + 1);
+    else
+      std::snprintf(rank, sizeof(rank), "none");
+    std::snprintf(error, sizeof(error), "%.2f%s", 1000.0 * r.metrics->pose_error_m,
+                  r.metrics->correct ? "" : "*");
+  }
+  std::printf("%4d  %-5s  %-24s %10s  %7s  %13s  %9.1f\n", r.step, r.valid ? "yes" : "no", object, weight,
+              rank, error, r.times.total_ms);
+  const int extra = top < 0 ? 0 : std::min<int>(top, static_cast<int>(r.hypotheses.size()));
+  for (int i = 0; i < extra; ++i) {
+    const auto& h = r.hypotheses[static_cast<std::size_t>(i)].hypothesis;
+    std::printf("        #%-3d %-24s weight %-10.4g id %lld, %s at step %d\n", i + 1,
+                r.object_names[static_cast<std::size_t>(i)].c_str(), h.weight(), static_cast<long long>(h.id),
+                recognition::to_string(h.origin), h.origin_step);
+  }
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int run_run(const std::vector<std::string>& args) {
+  auto parsed = parse_args(args, kRunFlags, "run");
+  if (!parsed) {
+    std::fprintf(stderr, "haptoscope %s\n", parsed.error().message.c_str());
+    return 2;
+  }
+  if (parsed->has("help")) {
+    std::printf("%s", usage_of(kSynopsis, kRunFlags).c_str());
+    return 0;
+  }
+  auto options = run_args_from(*parsed);
+  if (!options) {
+    std::fprintf(stderr, "haptoscope: %s\n", options.error().message.c_str());
+    return 2;
+  }
+  const RunArgs& o = *options;
+  auto session = session::read_session(o.session_path);
+  if (!session) {
+    std::fprintf(stderr, "haptoscope: %s\n", session.error().message.c_str());
+    return 2;
+  }
+  auto db = database::load_database(o.db_path);
+  if (!db) {
+    std::fprintf(stderr, "haptoscope: %s\n", db.error().message.c_str());
+    return 2;
+  }
+  const Method method = o.method.value_or(engine::default_method(session->metadata));
+  const bool has_gt = session->has_ground_truth;
+  if (Status s = engine::check_compatible(*session, *db, o.params); !s) {
+    std::fprintf(stderr, "haptoscope: %s\n", s.error().message.c_str());
+    return 2;
+  }
+
+  engine::Engine eng;
+  engine::RunOptions run_options;
+  run_options.maps = false;  // the CLI prints no clouds
+  if (!o.json) {
+    std::printf("session %s: %zu steps, ground truth %s\n", o.session_path.c_str(), session->steps.size(),
+                has_gt ? session->ground_truth.object.c_str() : "(none)");
+    std::printf("method %s, params hash %s, seed %llu, database %s (%zu objects)\n",
+                recognition::to_string(method), recognition::params_hash(o.params).c_str(),
+                static_cast<unsigned long long>(o.seed.value_or(session->metadata.seed)), o.db_path.c_str(),
+                db->objects.size());
+    std::printf("step  valid  top-1 object                 weight  gt rank  pose err (mm)  time (ms)\n");
+    std::fflush(stdout);
+    eng.set_progress([&](int step, int) {
+      if (auto r = eng.at(step)) print_step_line(*r, has_gt, o.top);
+    });
+  }
+  if (Status s = eng.start(*session, *db, method, o.params, o.seed, run_options); !s) {
+    std::fprintf(stderr, "haptoscope: %s\n", s.error().message.c_str());
+    return 2;
+  }
+  const engine::RunSummary summary = eng.wait();
+  if (summary.state != engine::RunState::finished) {
+    std::fprintf(stderr, "haptoscope: run %s%s%s\n", engine::to_string(summary.state),
+                 summary.error.empty() ? "" : ": ", summary.error.c_str());
+    return 1;
+  }
+  if (!summary.cache_error.empty())
+    std::fprintf(stderr, "haptoscope: warning: stored results not used: %s\n", summary.cache_error.c_str());
+
+  if (o.json) {
+    nlohmann::ordered_json j;
+    j["session"] = o.session_path;
+    j["method"] = recognition::to_string(method);
+    j["params"] = nlohmann::ordered_json::parse(recognition::params_to_json(o.params));
+    j["params_hash"] = summary.params_hash;
+    nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+    for (int k = 0; k < eng.published(); ++k) {
+      const auto r = eng.at(k);
+      nlohmann::ordered_json s;
+      s["step"] = r->step;
+      s["time_ms"] = r->times.total_ms;
+      s["valid"] = r->valid;
+      nlohmann::ordered_json hyps = nlohmann::ordered_json::array();
+      const std::size_t n =
+          o.top < 0 ? r->hypotheses.size() : std::min(r->hypotheses.size(), static_cast<std::size_t>(o.top));
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto& h = r->hypotheses[i].hypothesis;
+        hyps.push_back({{"rank", static_cast<int>(i) + 1},
+                        {"id", h.id},
+                        {"object", r->object_names[i]},
+                        {"weight", h.weight()},
+                        {"T_world_object", matrix_json(h.T_world_object)},
+                        {"origin", recognition::to_string(h.origin)}});
+      }
+      s["hypotheses"] = std::move(hyps);
+      steps.push_back(std::move(s));
+    }
+    j["steps"] = std::move(steps);
+    if (has_gt && !session->ground_truth.T_world_object.empty())
+      j["ground_truth"] = {{"object", session->ground_truth.object},
+                           {"T_world_object", matrix_json(session->ground_truth.T_world_object.back())}};
+    else
+      j["ground_truth"] = nullptr;
+    std::printf("%s\n", j.dump(2).c_str());
+  } else if (has_gt) {
+    std::printf("(* top-1 is not the ground-truth object: pose error bounded at 40 mm, METHOD.md §11)\n");
+  }
+
+  const char* key_method = recognition::to_string(method);
+  if (summary.from_cache) {
+    std::fprintf(o.json ? stderr : stdout, "results: cached in %s (%s, params hash %s); nothing recomputed\n",
+                 o.session_path.c_str(), key_method, summary.params_hash.c_str());
+  } else if (summary.stored) {
+    std::fprintf(o.json ? stderr : stdout, "results: stored in %s (%s, params hash %s)\n",
+                 o.session_path.c_str(), key_method, summary.params_hash.c_str());
+  } else {
+    std::fprintf(stderr, "haptoscope: warning: results not stored: %s\n", summary.store_error.c_str());
+  }
+  return 0;
+}
+
+}  // namespace haptoscope::app

@@ -1,0 +1,147 @@
+#pragma once
+// The recognition engine (DESIGN.md "Threads", "Data flow"): runs a session's steps through the
+// sensor model, fusion, free space and a recognition method in one worker thread and publishes an
+// immutable snapshot per step. The CLI and the viewer use it alike.
+//
+// - Snapshots: std::shared_ptr<const StepResult>, appended under a mutex; latest() and at(step) never
+//   block on the worker for longer than a vector push.
+// - Cancellation is cooperative: cancel() sets an atomic flag the worker checks per step and the
+//   methods check per hypothesis / RANSAC batch. A cancelled run stores nothing.
+// - Determinism: same session, database, method, parameters and seed -> identical snapshots (clouds,
+//   hypotheses, metrics; not the timings).
+// - Cache: results are stored in the session's results table keyed by (method, params_hash). On
+//   start, a stored run for the key that covers every step, was made with the same seed and the same
+//   database (content hash) is published without running the method (StepResult::from_cache). Its
+//   snapshots carry hypotheses (with histories rebuilt from the stored steps), metrics and the stored
+//   timings; the clouds are recomputed by the mapper (cheap: no recognition) when RunOptions::maps is
+//   set, else left empty. Otherwise the run is computed and stored when it finishes.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/common/result.hpp"
+#include "core/database/database.hpp"
+#include "core/engine/metrics.hpp"
+#include "core/mapping/mapping_params.hpp"
+#include "core/recognition/recognition_params.hpp"
+#include "core/recognition/recognizer.hpp"
+#include "core/session/session_types.hpp"
+
+namespace haptoscope::engine {
+
+// Per-stage wall times of one step (ms).
+struct StepTimings {
+  double mapping_ms = 0.0;  // sensor model + fusion + occupancy + free-space cloud
+  double features_ms = 0.0, pruning_ms = 0.0, ransac_ms = 0.0, icp_ms = 0.0, evaluation_ms = 0.0,
+         free_space_ms = 0.0;   // the method's stages (recognition::StageTimes)
+  double recognition_ms = 0.0;  // the method's whole step
+  double total_ms = 0.0;        // mapping + recognition
+};
+
+struct StepResult {
+  int step = 0;
+  int steps = 0;  // steps in the session
+  bool valid = true;
+  bool from_cache = false;           // published from the results table, the method did not run
+  bool has_maps = false;             // the clouds below are filled
+  geometry::Cloud cumulative_cloud;  // PC_cum,t (believed world frame)
+  std::vector<int> acquired_step;    // per cumulative point: step it was first acquired at
+  geometry::Cloud free_space_cloud;  // PC_free,t (Eq 3.4)
+  std::vector<recognition::TrackedHypothesis> hypotheses;  // ranked, best first (ids, histories)
+  std::vector<std::string> object_names;                   // database name of each hypothesis's object
+  StepTimings times;
+  std::optional<GroundTruthMetrics> metrics;  // when the session has ground truth
+};
+
+struct RunOptions {
+  bool use_cache = true;  // publish a complete stored run for the key instead of computing
+  bool store = true;      // store a finished computed run in the session file
+  bool maps = true;       // fill the clouds of every snapshot (also for cached runs)
+};
+
+enum class RunState { idle, running, finished, cancelled, failed };
+[[nodiscard]] const char* to_string(RunState state);
+
+struct RunSummary {
+  RunState state = RunState::idle;
+  std::string method;       // "bricpsf", ...
+  std::string params_hash;  // recognition::params_hash
+  std::uint64_t seed = 0;
+  int steps = 0;             // steps in the session
+  int published = 0;         // snapshots published
+  int recognizer_steps = 0;  // Recognizer::step calls made (0 when served from cache)
+  bool from_cache = false;
+  bool stored = false;      // the run was written to the session's results table
+  std::string store_error;  // why it was not (read-only file, locked, ...); empty otherwise
+  std::string cache_error;  // a stored run that could not be used (corrupt payload, ...)
+  std::string error;        // state == failed
+};
+
+// RecognitionParams -> the mapper's parameters (the fusion and free-space names they share).
+[[nodiscard]] mapping::MappingParams mapping_params_for(const recognition::RecognitionParams& params);
+
+// bricpsf, or bricpsf-movable for sessions recorded with a movable object.
+[[nodiscard]] recognition::Method default_method(const session::SessionMetadata& metadata);
+
+// Whether the database can serve the session: at least one object, at least one pad used for
+// contact, and the database's features computed with the parameters' normal and feature radii
+// (descriptors at other radii do not match). The message names the parameter and the valid value.
+[[nodiscard]] Status check_compatible(const session::Session& session, const database::Database& db,
+                                      const recognition::RecognitionParams& params);
+
+class Engine {
+ public:
+  using ProgressFn = std::function<void(int step, int steps)>;  // from the worker, after each publish
+  using RecognizerFactory = std::function<std::unique_ptr<recognition::Recognizer>(
+      recognition::Method, const database::Database&, const recognition::RecognitionParams&, std::uint64_t)>;
+
+  Engine();
+  ~Engine();  // cancels and joins
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  // Set before start(). The factory defaults to recognition::make_recognizer (tests inject fakes).
+  void set_progress(ProgressFn progress);
+  void set_recognizer_factory(RecognizerFactory factory);
+
+  // Cancels and joins a running run, clears the snapshots, validates the parameters and the
+  // compatibility (errors returned, nothing started), then starts the worker. `session` and `db`
+  // must outlive the run (until wait() returns or the engine is destroyed). Seed: metadata.seed
+  // unless given. Not from the progress callback (it runs on the worker, which start() joins).
+  [[nodiscard]] Status start(const session::Session& session, const database::Database& db,
+                             recognition::Method method, const recognition::RecognitionParams& params,
+                             std::optional<std::uint64_t> seed = std::nullopt,
+                             const RunOptions& options = {});
+  void cancel();
+  RunSummary wait();  // joins the worker (no-op when none) and returns the summary
+  [[nodiscard]] bool running() const;
+
+  [[nodiscard]] std::shared_ptr<const StepResult> latest() const;      // nullptr before the first step
+  [[nodiscard]] std::shared_ptr<const StepResult> at(int step) const;  // nullptr if not published
+  [[nodiscard]] int published() const;
+  [[nodiscard]] RunSummary summary() const;  // a copy, safe while running
+
+ private:
+  struct Job;
+  void run(const Job& job);
+  void publish(std::shared_ptr<const StepResult> result);
+  bool serve_from_cache(const Job& job);
+
+  ProgressFn progress_;
+  RecognizerFactory factory_;
+  std::thread worker_;
+  std::atomic<bool> cancel_{false};
+  std::atomic<bool> running_{false};
+  mutable std::mutex mutex_;  // guards snapshots_ and summary_
+  std::vector<std::shared_ptr<const StepResult>> snapshots_;
+  RunSummary summary_;
+};
+
+}  // namespace haptoscope::engine
