@@ -158,6 +158,7 @@ int run_run(const std::vector<std::string>& args) {
   }
 
   engine::Engine eng;
+  bool any_wrong = false;  // a step whose top-1 is not the true object (footnote)
   engine::RunOptions run_options;
   run_options.maps = false;  // the CLI prints no clouds
   if (!o.json) {
@@ -170,7 +171,10 @@ int run_run(const std::vector<std::string>& args) {
     std::printf("step  valid  top-1 object                 weight  gt rank  pose err (mm)  time (ms)\n");
     std::fflush(stdout);
     eng.set_progress([&](int step, int) {
-      if (auto r = eng.at(step)) print_step_line(*r, has_gt, o.top);
+      if (auto r = eng.at(step)) {
+        print_step_line(*r, has_gt, o.top);
+        any_wrong = any_wrong || (r->metrics && !r->metrics->correct);
+      }
     });
   }
   if (Status s = eng.start(*session, *db, method, o.params, o.seed, run_options); !s) {
@@ -221,7 +225,7 @@ int run_run(const std::vector<std::string>& args) {
     else
       j["ground_truth"] = nullptr;
     std::printf("%s\n", j.dump(2).c_str());
-  } else if (has_gt) {
+  } else if (any_wrong) {
     std::printf("(* top-1 is not the ground-truth object: pose error bounded at 40 mm, METHOD.md §11)\n");
   }
 
