@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <atomic>
 #include <set>
 
@@ -50,11 +52,19 @@ TEST(Bricpsf, KeepsACorrectHypothesisOnceItExists) {
         EXPECT_EQ(o.ranked[i].history.back().weight, o.ranked[i].hypothesis.evaluation.weight);
       }
     }
-    // The top-1 of step 0 stays the top-1 (same id), evolved, one history entry per step.
+    // The correct hypothesis found at step 0 is kept: the step-0 top-1 stays in the state (same id)
+    // and the top-1 of later steps is a step-0 hypothesis evolved with ICP (several correct step-0
+    // hypotheses converge to the same pose, so which of them ranks first may change), one history
+    // entry per step.
     const std::int64_t id0 = out[0].ranked.front().hypothesis.id;
     for (int t = 1; t < 3; ++t) {
-      const TrackedHypothesis& top = out[static_cast<std::size_t>(t)].ranked.front();
-      EXPECT_EQ(top.hypothesis.id, id0) << "seed " << seed << " step " << t;
+      const auto& state = out[static_cast<std::size_t>(t)].ranked;
+      const auto kept = std::find_if(state.begin(), state.end(),
+                                     [&](const TrackedHypothesis& h) { return h.hypothesis.id == id0; });
+      ASSERT_NE(kept, state.end()) << "seed " << seed << " step " << t;
+      EXPECT_EQ(kept->hypothesis.object, blocks);
+      EXPECT_LT(pose_error(model, truth, kept->hypothesis.T_world_object), 0.003) << "seed " << seed;
+      const TrackedHypothesis& top = state.front();
       EXPECT_EQ(top.hypothesis.origin, HypothesisOrigin::evolved);
       EXPECT_EQ(top.hypothesis.origin_step, 0);
       ASSERT_EQ(top.history.size(), static_cast<std::size_t>(t + 1));
