@@ -11,27 +11,15 @@
 #include <string>
 
 #include "core/session/session_store.hpp"
+#include "tests/cli/cli_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using haptoscope::cli_test::CommandRun;
 
-CommandRun run(const std::string& args) {
-  const std::string cmd = std::string(HAPTOSCOPE_EXE) + " " + args + " 2>&1";
-  CommandRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+CommandRun run(const std::string& args) { return haptoscope::cli_test::run_haptoscope(args); }
 
 class CliTest : public ::testing::Test {
  protected:
@@ -40,13 +28,9 @@ class CliTest : public ::testing::Test {
                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    // A 6 cm cube in millimetres, as a user's STL export would be.
+    // A 6 cm cube in millimetres, as a user's export would be.
     mesh_ = (dir_ / "cube_mm.obj").string();
-    std::ofstream obj(mesh_);
-    const double h = 30.0;
-    for (int i = 0; i < 8; ++i)
-      obj << "v " << ((i & 1) ? h : -h) << " " << ((i & 2) ? h : -h) << " " << ((i & 4) ? h : -h) << "\n";
-    obj << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+    haptoscope::cli_test::write_box_obj(mesh_, 30.0, 30.0, 30.0);
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }

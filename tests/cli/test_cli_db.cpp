@@ -11,33 +11,18 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/cli/cli_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct DbRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using DbRun = haptoscope::cli_test::CommandRun;
 
-DbRun run_db(const std::string& args) {
-  const std::string cmd = std::string(HAPTOSCOPE_EXE) + " " + args + " 2>&1";
-  DbRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+DbRun run_db(const std::string& args) { return haptoscope::cli_test::run_haptoscope(args); }
 
-// An axis-aligned box of half sides h (in the file's units) as OBJ quads.
 void write_box(const fs::path& p, double hx, double hy, double hz) {
-  std::ofstream obj(p);
-  for (int i = 0; i < 8; ++i)
-    obj << "v " << ((i & 1) ? hx : -hx) << " " << ((i & 2) ? hy : -hy) << " " << ((i & 4) ? hz : -hz) << "\n";
-  obj << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  haptoscope::cli_test::write_box_obj(p, hx, hy, hz);
 }
 
 class CliDbTest : public ::testing::Test {

@@ -13,11 +13,13 @@
 #include <string>
 
 #include "core/session/session_store.hpp"
+#include "tests/cli/cli_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
+// stdout and stderr apart (--json must print pure JSON on stdout).
 struct RunOutput {
   int exit_code = -1;
   std::string out, err;
@@ -51,29 +53,12 @@ class CliRunTest : public ::testing::Test {
   }
 
   static void write_box(const fs::path& p, double hx, double hy, double hz) {
-    std::ofstream obj(p);
-    for (int i = 0; i < 8; ++i)
-      obj << "v " << ((i & 1) ? hx : -hx) << " " << ((i & 2) ? hy : -hy) << " " << ((i & 4) ? hz : -hz)
-          << "\n";
-    obj << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+    haptoscope::cli_test::write_box_obj(p, hx, hy, hz);
   }
 
-  // stdout and stderr apart (--json must print pure JSON on stdout).
   static RunOutput run(const std::string& args) {
-    const fs::path err_file = dir_ / ("stderr_" + std::to_string(::getpid()) + ".txt");
-    const std::string cmd = std::string(HAPTOSCOPE_EXE) + " " + args + " 2>" + err_file.string();
-    RunOutput r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    while (std::fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-    const int status = pclose(pipe);
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(err_file);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    r.err = ss.str();
-    return r;
+    const auto r = haptoscope::cli_test::run_haptoscope_apart(args, dir_);
+    return RunOutput{r.exit_code, r.output, r.err};
   }
 
   static inline fs::path dir_;
