@@ -21,6 +21,11 @@ constexpr const char* kUsage =
     "  db build         build or update an object database from meshes / a manifest\n"
     "  db info          summarise an object database (--json)\n"
     "  run              recognise a session's object step by step, store the results (--help for flags)\n"
+    "  eval             recognition rate, pose error and step time over many sessions (--help)\n"
+    "  annotate         edit a session's annotations from scripts (--help)\n"
+    "  view             open the viewer on a session (also: haptoscope SESSION)\n"
+    "  render           render a viewer panel of a session step headlessly to PNG\n"
+    "  figure           re-render a figure from its recipe JSON\n"
     "  features study   thesis §4.1 descriptor comparison: heat maps of FPFH, PFH, SHOT, Spin Images\n"
     "  --version        print the version\n";
 
@@ -43,6 +48,11 @@ int main(int argc, char** argv) {
   if (command == "db") return haptoscope::app::run_db(rest);
   if (command == "features") return haptoscope::app::run_features(rest);
   if (command == "run") return haptoscope::app::run_run(rest);
+  if (command == "eval") return haptoscope::app::run_eval(rest);
+  if (command == "annotate") return haptoscope::app::run_annotate(rest);
+  if (command == "view") return haptoscope::app::run_view(rest);
+  if (command == "render") return haptoscope::app::run_render(rest);
+  if (command == "figure") return haptoscope::app::run_figure(rest);
   std::fprintf(stderr, "haptoscope: unknown command \"%s\" (see: haptoscope --help)\n", command.c_str());
   return 2;
 }
