@@ -2,6 +2,7 @@
 add_subdirectory(common)
 add_subdirectory(assets)
 add_subdirectory(geometry)
+add_subdirectory(storage)
 add_subdirectory(features)
 add_subdirectory(recognition)
 add_subdirectory(session)
@@ -12,8 +13,9 @@ add_subdirectory(exploration)
 add_subdirectory(recording)
 add_subdirectory(database)
 add_subdirectory(engine)
+add_subdirectory(eval)
 
 add_library(haptoscope_core INTERFACE)
 target_link_libraries(haptoscope_core INTERFACE
-  haptoscope_common haptoscope_assets haptoscope_geometry haptoscope_features haptoscope_recognition haptoscope_session haptoscope_sensor haptoscope_mapping haptoscope_sim
-  haptoscope_exploration haptoscope_recording haptoscope_database haptoscope_engine)
+  haptoscope_common haptoscope_assets haptoscope_geometry haptoscope_storage haptoscope_features haptoscope_recognition haptoscope_session haptoscope_sensor haptoscope_mapping haptoscope_sim
+  haptoscope_exploration haptoscope_recording haptoscope_database haptoscope_engine haptoscope_eval)

@@ -19,7 +19,7 @@ int col(std::string_view name) { return detail::object_column(name); }
 Result<std::string> meta_value(sqlite3* db, const std::string& path, const char* key) {
   Stmt s(db, "SELECT value FROM meta WHERE key = ?1");
   if (!s.valid()) return make_error(path, "meta", "cannot read: " + s.error());
-  s.bind(1, std::string_view(key));
+  s.bind_text(1, key);
   const int rc = s.step();
   if (rc == SQLITE_DONE) return make_error(path, std::string("meta.") + key, "missing");
   if (rc != SQLITE_ROW)

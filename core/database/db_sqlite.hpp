@@ -1,6 +1,6 @@
 #pragma once
-// Private to the database module: RAII owners for SQLite handles and statements, the schema, and
-// the defensive open used for files users exchange. SQLite never appears in a public header.
+// Private to the database module: the schema and the defensive open used for files users exchange
+// (the SQLite handles and hardening are core/storage). SQLite never appears in a public header.
 
 #include <sqlite3.h>
 
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/common/result.hpp"
+#include "core/storage/sqlite_handle.hpp"
 
 namespace haptoscope::database::detail {
 
@@ -28,39 +29,10 @@ inline constexpr std::int64_t kMaxFinePoints = 4000000;
 inline constexpr std::int64_t kMaxCoarsePoints = 1000000;
 inline constexpr std::int64_t kMaxFieldCells = 128LL * 1024 * 1024;
 
-struct DbCloser {
-  void operator()(sqlite3* db) const { sqlite3_close_v2(db); }
-};
-using DbHandle = std::unique_ptr<sqlite3, DbCloser>;
-
-class Stmt {
- public:
-  Stmt(sqlite3* db, std::string_view sql);
-  [[nodiscard]] bool valid() const { return stmt_ != nullptr; }
-  [[nodiscard]] const std::string& error() const { return error_; }
-  [[nodiscard]] sqlite3_stmt* get() const { return stmt_.get(); }
-  bool bind(int index, std::int64_t v);
-  bool bind(int index, double v);
-  bool bind(int index, std::string_view text);
-  bool bind_blob(int index, std::span<const std::uint8_t> bytes);
-  int step();
-  void reset();
-  [[nodiscard]] std::int64_t column_int(int i) const;
-  [[nodiscard]] double column_double(int i) const;
-  [[nodiscard]] std::string column_text(int i) const;
-  [[nodiscard]] std::span<const std::uint8_t> column_blob(int i) const;  // valid until the next step
-  [[nodiscard]] int column_type(int i) const;
-
- private:
-  struct Finalizer {
-    void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
-  };
-  std::unique_ptr<sqlite3_stmt, Finalizer> stmt_;
-  std::string error_;
-};
-
-std::string exec(sqlite3* db, const char* sql);  // "" on success, else the message
-[[nodiscard]] std::string last_error(sqlite3* db);
+using DbHandle = storage::DbHandle;
+using Stmt = storage::Statement;
+using storage::exec;
+using storage::last_error;
 
 // Columns of `objects` in storage order (metadata first, blobs last so that info queries never
 // touch the blob overflow pages). The writer, the copier and the reader share this list.

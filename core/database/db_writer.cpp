@@ -63,9 +63,9 @@ Status DbWriter::add(const ObjectInfo& o, const ObjectModel& m) {
   const geometry::DistanceField& df = m.distance_field;
   int i = 0;
   bool ok = true;
-  const auto text = [&](const std::string& v) { ok = s.bind(++i, std::string_view(v)) && ok; };
-  const auto real = [&](double v) { ok = s.bind(++i, v) && ok; };
-  const auto integer = [&](std::int64_t v) { ok = s.bind(++i, v) && ok; };
+  const auto text = [&](const std::string& v) { ok = s.bind_text(++i, v) && ok; };
+  const auto real = [&](double v) { ok = s.bind_double(++i, v) && ok; };
+  const auto integer = [&](std::int64_t v) { ok = s.bind_int64(++i, v) && ok; };
   const auto blob = [&](const std::vector<std::uint8_t>& b) { ok = s.bind_blob(++i, b) && ok; };
   text(o.name);
   text(o.source);
@@ -112,7 +112,7 @@ Status DbWriter::copy(sqlite3* old_db, const std::string& old_path, const Object
   const auto& cols = object_columns();
   Stmt in(old_db, "SELECT " + columns_csv(cols) + " FROM objects WHERE name = ?1");
   if (!in.valid()) return make_error(old_path, "objects", in.error());
-  in.bind(1, std::string_view(current.name));
+  in.bind_text(1, current.name);
   if (in.step() != SQLITE_ROW)
     return make_error(old_path, "object \"" + current.name + "\"", "cannot read: " + last_error(old_db));
   Stmt out(db_.get(),
@@ -127,14 +127,14 @@ Status DbWriter::copy(sqlite3* old_db, const std::string& old_path, const Object
            "UPDATE objects SET source = ?1, licence = ?2, mesh_path = ?3, units = ?4, fit_max_length = ?5, "
            "tags = ?6 WHERE name = ?7");
   if (!upd.valid()) return make_error(path_, "objects", upd.error());
-  upd.bind(1, std::string_view(current.source));
-  upd.bind(2, std::string_view(current.licence));
-  upd.bind(3, std::string_view(current.mesh_path));
-  upd.bind(4, std::string_view(current.units));
-  upd.bind(5, current.fit_max_length);
+  upd.bind_text(1, current.source);
+  upd.bind_text(2, current.licence);
+  upd.bind_text(3, current.mesh_path);
+  upd.bind_text(4, current.units);
+  upd.bind_double(5, current.fit_max_length);
   const std::string tags = tags_json(current.tags);
-  upd.bind(6, std::string_view(tags));
-  upd.bind(7, std::string_view(current.name));
+  upd.bind_text(6, tags);
+  upd.bind_text(7, current.name);
   if (upd.step() != SQLITE_DONE)
     return make_error(path_, "object \"" + current.name + "\"", last_error(db_.get()));
   return ok_status();
@@ -150,8 +150,8 @@ Status DbWriter::finish(const std::string& content_hash) {
                                                       {"content_hash", content_hash}};
   for (const auto& [k, v] : rows) {
     s.reset();
-    s.bind(1, std::string_view(k));
-    s.bind(2, std::string_view(v));
+    s.bind_text(1, k);
+    s.bind_text(2, v);
     if (s.step() != SQLITE_DONE) return make_error(path_, std::string("meta.") + k, last_error(db_.get()));
   }
   if (std::string e = exec(db_.get(), "COMMIT"); !e.empty())

@@ -9,14 +9,14 @@
 #include <nlohmann/json.hpp>
 
 #include "core/session/session_limits.hpp"
-#include "core/session/sqlite_handle.hpp"
 #include "core/session/untrusted_open.hpp"
+#include "core/storage/sqlite_handle.hpp"
 
 namespace haptoscope::session {
 namespace {
 
-using detail::Statement;
 using nlohmann::json;
+using storage::Statement;
 
 constexpr const char* kStepFormat = "haptoscope.results.step.v1";
 constexpr const char* kRunFormat = "haptoscope.results.run.v1";
@@ -217,21 +217,21 @@ Status store_results(const std::string& session_path, const StoredRun& run) {
   sqlite3* db = opened->db.get();
   const auto sql_error = [&](const std::string& what) {
     const int code = sqlite3_extended_errcode(db);
-    std::string message = what + ": " + detail::last_error(db);
+    std::string message = what + ": " + storage::last_error(db);
     if ((code & 0xff) == SQLITE_BUSY || (code & 0xff) == SQLITE_LOCKED)
       message = "the session is locked by another process (still busy after 2 s); results not stored";
     else if ((code & 0xff) == SQLITE_READONLY)
       message = "read-only file or directory: results cannot be stored";
     return make_error(session_path, "results", message);
   };
-  if (std::string err = detail::exec(db, "BEGIN IMMEDIATE"); !err.empty()) return sql_error("cannot begin");
+  if (std::string err = storage::exec(db, "BEGIN IMMEDIATE"); !err.empty()) return sql_error("cannot begin");
   Statement del(db, "DELETE FROM results WHERE method = ?1 AND params_hash = ?2");
   Statement ins(db,
                 "INSERT INTO results(method, params_hash, params_json, step, payload, created_utc) "
                 "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
   const auto rollback = [&](const std::string& what) {
     Error e = sql_error(what);
-    (void)detail::exec(db, "ROLLBACK");
+    (void)storage::exec(db, "ROLLBACK");
     return e;
   };
   if (!del.valid() || !ins.valid()) return rollback("cannot prepare");
@@ -252,7 +252,7 @@ Status store_results(const std::string& session_path, const StoredRun& run) {
   if (!insert(kRunRow, run_row_json(run))) return rollback("cannot write the run row");
   for (const StoredStep& s : run.steps)
     if (!insert(s.step, step_payload_json(s))) return rollback("cannot write step " + std::to_string(s.step));
-  if (std::string err = detail::exec(db, "COMMIT"); !err.empty()) return rollback("cannot commit");
+  if (std::string err = storage::exec(db, "COMMIT"); !err.empty()) return rollback("cannot commit");
   return ok_status();
 }
 
@@ -268,7 +268,7 @@ Result<std::optional<StoredRun>> load_results(const std::string& session_path, c
   if (!q.valid() || !payload_q.valid())
     return make_error(session_path, "results",
                       "cannot query: " + (q.valid() ? payload_q.error() : q.error()));
-  if (std::string err = detail::exec(db, "BEGIN"); !err.empty())
+  if (std::string err = storage::exec(db, "BEGIN"); !err.empty())
     return make_error(session_path, "results", "cannot read: " + err);
   q.bind_text(1, method);
   q.bind_text(2, params_hash);
@@ -341,8 +341,9 @@ Result<std::optional<StoredRun>> load_results(const std::string& session_path, c
                         "payload: step " + std::to_string(parsed->step) + " in row " + std::to_string(step));
     run.steps.push_back(std::move(*parsed));
   }
-  if (rc != SQLITE_DONE) return make_error(session_path, "results", "cannot read: " + detail::last_error(db));
-  (void)detail::exec(db, "COMMIT");
+  if (rc != SQLITE_DONE)
+    return make_error(session_path, "results", "cannot read: " + storage::last_error(db));
+  (void)storage::exec(db, "COMMIT");
   if (rows == 0) return std::optional<StoredRun>{};
   if (!have_run_row) return make_error(session_path, "results", "steps without their run row (step -1)");
   if (run.steps.size() != declared_steps)

@@ -14,7 +14,7 @@
 namespace haptoscope::session {
 namespace {
 
-using detail::Statement;
+using storage::Statement;
 using Blob = std::span<const std::uint8_t>;
 
 // One result row with typed, bounded column access. Every getter names table.column on failure.
@@ -81,7 +81,7 @@ class Reader {
     const int rc = s.step();
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    return error(table, "cannot read: " + detail::last_error(db_));
+    return error(table, "cannot read: " + storage::last_error(db_));
   }
 
   Result<geometry::Pose> pose(const Row& row, int col, const std::string& where) const {
@@ -406,7 +406,7 @@ Result<Session> read_session(const std::string& path) {
   if (!opened) return opened.error();
   sqlite3* db = opened->db.get();
   // One read transaction: a live writer's later commits do not mix into this snapshot.
-  if (std::string err = detail::exec(db, "BEGIN"); !err.empty())
+  if (std::string err = storage::exec(db, "BEGIN"); !err.empty())
     return make_error(path, "", "cannot read: " + err);
   const Reader reader(path, db);
 
@@ -430,7 +430,7 @@ Result<Session> read_session(const std::string& path) {
     if (auto p = detail::check_step(step, index)) return reader.problem(*p);
   if (Status s = reader.ground_truth(session.steps, session.ground_truth, session.has_ground_truth); !s)
     return s.error();
-  detail::exec(db, "COMMIT");
+  storage::exec(db, "COMMIT");
   return session;
 }
 
@@ -438,7 +438,7 @@ Result<SessionSummary> read_session_summary(const std::string& path) {
   auto opened = detail::open_untrusted(path);
   if (!opened) return opened.error();
   sqlite3* db = opened->db.get();
-  if (std::string err = detail::exec(db, "BEGIN"); !err.empty())
+  if (std::string err = storage::exec(db, "BEGIN"); !err.empty())
     return make_error(path, "", "cannot read: " + err);
   const Reader reader(path, db);
   SessionSummary summary;
@@ -457,7 +457,7 @@ Result<SessionSummary> read_session_summary(const std::string& path) {
   GroundTruth gt;
   if (Status s = reader.ground_truth(*steps, gt, summary.has_ground_truth); !s) return s.error();
   summary.gt_object = gt.object;
-  detail::exec(db, "COMMIT");
+  storage::exec(db, "COMMIT");
   return summary;
 }
 

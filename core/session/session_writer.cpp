@@ -13,14 +13,14 @@
 #include "core/session/session_limits.hpp"
 #include "core/session/session_schema.hpp"
 #include "core/session/session_store.hpp"
-#include "core/session/sqlite_handle.hpp"
+#include "core/storage/sqlite_handle.hpp"
 
 namespace haptoscope::session {
 namespace {
 
 using detail::Bytes;
-using detail::DbHandle;
-using detail::Statement;
+using storage::DbHandle;
+using storage::Statement;
 
 Error problem_error(const std::string& path, const detail::Problem& p) {
   return make_error(path, p.where, p.what);
@@ -94,8 +94,8 @@ class SqliteSessionWriter final : public SessionWriter {
   Status close() override {
     if (!db_) return make_error(path_, "", "session writer already closed");
     finalize_statements();
-    std::string err = detail::exec(db_.get(), "PRAGMA wal_checkpoint(TRUNCATE)");
-    if (err.empty()) err = detail::exec(db_.get(), "PRAGMA journal_mode=DELETE");
+    std::string err = storage::exec(db_.get(), "PRAGMA wal_checkpoint(TRUNCATE)");
+    if (err.empty()) err = storage::exec(db_.get(), "PRAGMA journal_mode=DELETE");
     const int rc = sqlite3_close(db_.release());
     if (!err.empty()) return make_error(path_, "", "cannot finish the file: " + err);
     if (rc != SQLITE_OK) return make_error(path_, "", std::string("cannot close: ") + sqlite3_errstr(rc));
@@ -111,9 +111,9 @@ class SqliteSessionWriter final : public SessionWriter {
   }
 
   Status fail(const Step& step, const std::string& what) {
-    detail::exec(db_.get(), "ROLLBACK");
+    storage::exec(db_.get(), "ROLLBACK");
     return make_error(path_, detail::step_where(step.index, "append"),
-                      what + ": " + detail::last_error(db_.get()));
+                      what + ": " + storage::last_error(db_.get()));
   }
 
   static bool done(Statement& s) {
@@ -141,7 +141,7 @@ class SqliteSessionWriter final : public SessionWriter {
         return problem_error(path_, *p);
     }
 
-    if (std::string err = detail::exec(db_.get(), "BEGIN IMMEDIATE"); !err.empty())
+    if (std::string err = storage::exec(db_.get(), "BEGIN IMMEDIATE"); !err.empty())
       return make_error(path_, detail::step_where(step.index, "append"), "cannot begin transaction: " + err);
 
     const Bytes eef = detail::encode_pose(step.T_world_eef);
@@ -183,8 +183,8 @@ class SqliteSessionWriter final : public SessionWriter {
       if (!done(insert_gt_)) return fail(step, "cannot insert into ground_truth_poses");
     }
 
-    if (std::string err = detail::exec(db_.get(), "COMMIT"); !err.empty()) {
-      detail::exec(db_.get(), "ROLLBACK");
+    if (std::string err = storage::exec(db_.get(), "COMMIT"); !err.empty()) {
+      storage::exec(db_.get(), "ROLLBACK");
       return make_error(path_, detail::step_where(step.index, "append"), "cannot commit: " + err);
     }
     ++steps_written_;
@@ -208,15 +208,15 @@ Status write_header(sqlite3* db, const std::string& path, const SessionMetadata&
                     const std::vector<SensorLayout>& sensors, const std::string& gt_object,
                     const std::string& gt_mesh_path, bool has_gt) {
   auto fail = [&](const std::string& what) {
-    detail::exec(db, "ROLLBACK");
-    return make_error(path, "create", what + ": " + detail::last_error(db));
+    storage::exec(db, "ROLLBACK");
+    return make_error(path, "create", what + ": " + storage::last_error(db));
   };
-  if (std::string err = detail::exec(db, "BEGIN IMMEDIATE"); !err.empty())
+  if (std::string err = storage::exec(db, "BEGIN IMMEDIATE"); !err.empty())
     return make_error(path, "create", "cannot begin transaction: " + err);
   const std::string pragmas = "PRAGMA application_id=" + std::to_string(kApplicationId) +
                               "; PRAGMA user_version=" + std::to_string(kFormatVersion) + ";";
-  if (std::string err = detail::exec(db, pragmas.c_str()); !err.empty()) return fail("cannot write header");
-  if (std::string err = detail::exec(db, detail::schema_sql()); !err.empty())
+  if (std::string err = storage::exec(db, pragmas.c_str()); !err.empty()) return fail("cannot write header");
+  if (std::string err = storage::exec(db, detail::schema_sql()); !err.empty())
     return fail("cannot create schema");
 
   Statement meta(
@@ -272,7 +272,7 @@ Status write_header(sqlite3* db, const std::string& path, const SessionMetadata&
     gt.bind_text(2, gt_mesh_path);
     if (gt.step() != SQLITE_DONE) return fail("cannot insert ground_truth_object");
   }
-  if (std::string err = detail::exec(db, "COMMIT"); !err.empty()) return fail("cannot commit: " + err);
+  if (std::string err = storage::exec(db, "COMMIT"); !err.empty()) return fail("cannot commit: " + err);
   return ok_status();
 }
 
@@ -294,11 +294,11 @@ Result<std::unique_ptr<SessionWriter>> SessionWriter::create(
   const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOFOLLOW, nullptr);
   DbHandle db(raw);
   if (rc != SQLITE_OK)
-    return make_error(path, "", "cannot open for writing: " + detail::last_error(db.get()));
+    return make_error(path, "", "cannot open for writing: " + storage::last_error(db.get()));
   sqlite3_extended_result_codes(db.get(), 1);
   sqlite3_db_config(db.get(), SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 0, nullptr);
   sqlite3_db_config(db.get(), SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
-  if (std::string err = detail::exec(db.get(), "PRAGMA foreign_keys=ON"); !err.empty())
+  if (std::string err = storage::exec(db.get(), "PRAGMA foreign_keys=ON"); !err.empty())
     return make_error(path, "create", err);
 
   if (Status s = write_header(db.get(), path, metadata, sensors, gt_object, gt_mesh_path, has_gt); !s)
@@ -306,7 +306,7 @@ Result<std::unique_ptr<SessionWriter>> SessionWriter::create(
   // FULL: a commit is on disk when append_step returns (power loss included); WAL keeps the
   // committed prefix readable when the process dies mid-transaction.
   for (const char* pragma : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL"}) {
-    if (std::string err = detail::exec(db.get(), pragma); !err.empty())
+    if (std::string err = storage::exec(db.get(), pragma); !err.empty())
       return make_error(path, "create", std::string(pragma) + ": " + err);
   }
 

@@ -1,120 +1,45 @@
 #include "core/session/untrusted_open.hpp"
 
-#include <array>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-
 #include "core/session/session_limits.hpp"
 #include "core/session/session_schema.hpp"
 #include "core/session/session_store.hpp"
+#include "core/storage/untrusted_file.hpp"
 
 namespace haptoscope::session::detail {
+
+using storage::DbHandle;
+using storage::exec;
+using storage::last_error;
+using storage::pragma_int;
+using storage::Statement;
+
 namespace {
-
-namespace fs = std::filesystem;
-
-constexpr std::size_t kHeaderBytes = 100;  // SQLite database header
-
-std::string hex32(std::uint32_t v) {
-  std::array<char, 16> buf{};
-  std::snprintf(buf.data(), buf.size(), "0x%08X", v);
-  return buf.data();
-}
-
-std::uint32_t big_endian_u32(const std::array<unsigned char, kHeaderBytes>& h, std::size_t at) {
-  return (std::uint32_t{h[at]} << 24) | (std::uint32_t{h[at + 1]} << 16) | (std::uint32_t{h[at + 2]} << 8) |
-         std::uint32_t{h[at + 3]};
-}
-
-bool exists_nonempty(const std::string& p) {
-  std::error_code ec;
-  return fs::is_regular_file(p, ec) && fs::file_size(p, ec) > 0 && !ec;
-}
-
-// "file:" URI with every byte outside the unreserved set percent-encoded (paths may hold ? # %).
-std::string file_uri(const std::string& path, const char* query) {
-  std::error_code ec;
-  fs::path abs = fs::absolute(path, ec);
-  const std::string p = ec ? path : abs.string();
-  std::string uri = "file:";
-  for (unsigned char c : p) {
-    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                       c == '/' || c == '-' || c == '_' || c == '.' || c == '~';
-    if (plain) {
-      uri += static_cast<char>(c);
-    } else {
-      std::array<char, 4> buf{};
-      std::snprintf(buf.data(), buf.size(), "%%%02X", c);
-      uri += buf.data();
-    }
-  }
-  return uri + query;
-}
 
 // File-level checks that need no SQLite: existence, size, header magic, application_id.
 Status check_file(const std::string& path, bool has_sidecar) {
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) return make_error(path, "", "no such file");
-  if (!fs::is_regular_file(st)) return make_error(path, "", "not a regular file, not a Haptoscope session");
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) return make_error(path, "", "cannot read size: " + ec.message());
-  if (size == 0) return make_error(path, "", "empty file (0 bytes), not a Haptoscope session");
-
-  std::array<unsigned char, kHeaderBytes> header{};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(path, "", "cannot open for reading");
-  in.read(reinterpret_cast<char*>(header.data()), static_cast<std::streamsize>(header.size()));
-  const auto got = static_cast<std::size_t>(in.gcount());
-  static constexpr char kMagic[] = "SQLite format 3";  // 16 bytes with the terminating NUL
-  if (got < kHeaderBytes || std::memcmp(header.data(), kMagic, sizeof(kMagic)) != 0)
-    return make_error(path, "", "not an SQLite file (bad header), not a Haptoscope session");
+  Result<storage::SqliteHeader> header = storage::read_sqlite_header(path, "session");
+  if (!header) return header.error();
   // With a leftover -wal the current page 1 may live in the log; PRAGMA application_id decides then.
-  const std::uint32_t app = big_endian_u32(header, 68);
+  const std::uint32_t app = header->application_id;
   if (!has_sidecar && app != static_cast<std::uint32_t>(kApplicationId))
     return make_error(path, "",
-                      "not a Haptoscope session (foreign SQLite database, application_id " + hex32(app) +
-                          ", expected " + hex32(static_cast<std::uint32_t>(kApplicationId)) + ")");
+                      "not a Haptoscope session (foreign SQLite database, application_id " +
+                          storage::hex32(app) + ", expected " +
+                          storage::hex32(static_cast<std::uint32_t>(kApplicationId)) + ")");
   return ok_status();
 }
 
+// Limits for a session from someone else (FORMAT.md "Reading").
 void harden(sqlite3* db) {
-  sqlite3_extended_result_codes(db, 1);
-  sqlite3_db_config(db, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
-  sqlite3_db_config(db, SQLITE_DBCONFIG_TRUSTED_SCHEMA, 0, nullptr);
-  sqlite3_db_config(db, SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 0, nullptr);
-  sqlite3_db_config(db, SQLITE_DBCONFIG_ENABLE_TRIGGER, 0, nullptr);
-  sqlite3_db_config(db, SQLITE_DBCONFIG_ENABLE_VIEW, 0, nullptr);
-  sqlite3_db_config(db, SQLITE_DBCONFIG_DQS_DDL, 0, nullptr);
-  sqlite3_db_config(db, SQLITE_DBCONFIG_DQS_DML, 0, nullptr);
-  sqlite3_db_config(db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);  // reading never rewrites the file
-  sqlite3_limit(db, SQLITE_LIMIT_LENGTH, kMaxBlobBytes);
-  sqlite3_limit(db, SQLITE_LIMIT_SQL_LENGTH, 4096);
-  sqlite3_limit(db, SQLITE_LIMIT_COLUMN, 64);
-  sqlite3_limit(db, SQLITE_LIMIT_EXPR_DEPTH, 32);
-  sqlite3_limit(db, SQLITE_LIMIT_COMPOUND_SELECT, 4);
-  sqlite3_limit(db, SQLITE_LIMIT_VDBE_OP, 10000);
-  sqlite3_limit(db, SQLITE_LIMIT_FUNCTION_ARG, 8);
-  sqlite3_limit(db, SQLITE_LIMIT_ATTACHED, 0);
-  sqlite3_limit(db, SQLITE_LIMIT_LIKE_PATTERN_LENGTH, 64);
-  sqlite3_limit(db, SQLITE_LIMIT_VARIABLE_NUMBER, 16);
-  sqlite3_limit(db, SQLITE_LIMIT_TRIGGER_DEPTH, 1);
-  sqlite3_limit(db, SQLITE_LIMIT_WORKER_THREADS, 0);
-  sqlite3_busy_timeout(db, 2000);  // a live recorder may be committing
-}
-
-Result<std::int64_t> pragma_int(sqlite3* db, const std::string& path, const char* sql) {
-  Statement s(db, sql);
-  if (!s.valid())
-    return make_error(path, "", "damaged or not an SQLite database (SQLite: " + s.error() + ")");
-  const int rc = s.step();
-  if ((rc & 0xff) == SQLITE_BUSY || (rc & 0xff) == SQLITE_LOCKED)
-    return make_error(path, "", "the session is locked by another process (still busy after 2 s)");
-  if (rc != SQLITE_ROW)
-    return make_error(path, "", "damaged or not an SQLite database (SQLite: " + last_error(db) + ")");
-  return static_cast<std::int64_t>(sqlite3_column_int64(s.get(), 0));
+  storage::HardeningLimits limits;
+  limits.max_length = kMaxBlobBytes;
+  limits.sql_length = 4096;
+  limits.vdbe_ops = 10000;
+  limits.function_args = 8;
+  limits.like_pattern_length = 64;
+  limits.busy_timeout_ms = 2000;         // a live recorder may be committing
+  limits.no_checkpoint_on_close = true;  // reading never rewrites the file
+  storage::harden(db, limits);
 }
 
 Status check_schema(sqlite3* db, const std::string& path) {
@@ -164,7 +89,8 @@ Status check_opened(sqlite3* db, const std::string& path);
 }  // namespace
 
 Result<OpenedFile> open_untrusted_writable(const std::string& path) {
-  const bool has_sidecar = exists_nonempty(path + "-wal") || exists_nonempty(path + "-journal");
+  const bool has_sidecar =
+      storage::exists_nonempty(path + "-wal") || storage::exists_nonempty(path + "-journal");
   if (Status s = check_file(path, has_sidecar); !s) return s.error();
   sqlite3* raw = nullptr;
   const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOFOLLOW, nullptr);
@@ -184,7 +110,8 @@ Result<OpenedFile> open_untrusted(const std::string& path) {
   // A crashed or live writer leaves -wal (or, during creation, -journal): its committed steps are
   // only in that log, so the file is opened read-write (never created) for SQLite to use the log,
   // with query_only set and no checkpoint on close. Otherwise the file is opened immutable.
-  const bool has_sidecar = exists_nonempty(path + "-wal") || exists_nonempty(path + "-journal");
+  const bool has_sidecar =
+      storage::exists_nonempty(path + "-wal") || storage::exists_nonempty(path + "-journal");
   if (Status s = check_file(path, has_sidecar); !s) return s.error();
 
   sqlite3* raw = nullptr;
@@ -197,7 +124,7 @@ Result<OpenedFile> open_untrusted(const std::string& path) {
       rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOFOLLOW, nullptr);
     }
   } else {
-    const std::string uri = file_uri(path, "?immutable=1");
+    const std::string uri = storage::file_uri(path, "?immutable=1");
     rc = sqlite3_open_v2(uri.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_NOFOLLOW,
                          nullptr);
   }
@@ -218,8 +145,8 @@ Status check_opened(sqlite3* db, const std::string& path) {
   if (*app != kApplicationId)
     return make_error(path, "",
                       "not a Haptoscope session (foreign SQLite database, application_id " +
-                          hex32(static_cast<std::uint32_t>(*app)) + ", expected " +
-                          hex32(static_cast<std::uint32_t>(kApplicationId)) + ")");
+                          storage::hex32(static_cast<std::uint32_t>(*app)) + ", expected " +
+                          storage::hex32(static_cast<std::uint32_t>(kApplicationId)) + ")");
   Result<std::int64_t> version = pragma_int(db, path, "PRAGMA user_version");
   if (!version) return version.error();
   if (*version > kFormatVersion)

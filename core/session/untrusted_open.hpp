@@ -6,12 +6,12 @@
 #include <string>
 
 #include "core/common/result.hpp"
-#include "core/session/sqlite_handle.hpp"
+#include "core/storage/sqlite_handle.hpp"
 
 namespace haptoscope::session::detail {
 
 struct OpenedFile {
-  DbHandle db;
+  storage::DbHandle db;
   int format_version = 0;
 };
 

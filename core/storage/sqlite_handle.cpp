@@ -1,8 +1,8 @@
-#include "core/session/sqlite_handle.hpp"
+#include "core/storage/sqlite_handle.hpp"
 
 #include <climits>
 
-namespace haptoscope::session::detail {
+namespace haptoscope::storage {
 
 Statement::Statement(sqlite3* db, std::string_view sql) {
   sqlite3_stmt* raw = nullptr;
@@ -41,12 +41,32 @@ bool Statement::bind_blob(int index, std::span<const std::uint8_t> bytes) {
                            SQLITE_TRANSIENT) == SQLITE_OK;
 }
 
+bool Statement::bind_null(int index) { return sqlite3_bind_null(stmt_.get(), index) == SQLITE_OK; }
+
 int Statement::step() { return sqlite3_step(stmt_.get()); }
 
 void Statement::reset() {
   sqlite3_reset(stmt_.get());
   sqlite3_clear_bindings(stmt_.get());
 }
+
+std::int64_t Statement::column_int(int i) const { return sqlite3_column_int64(stmt_.get(), i); }
+
+double Statement::column_double(int i) const { return sqlite3_column_double(stmt_.get(), i); }
+
+std::string Statement::column_text(int i) const {
+  const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(stmt_.get(), i));
+  return t ? std::string(t, static_cast<std::size_t>(sqlite3_column_bytes(stmt_.get(), i))) : std::string();
+}
+
+std::span<const std::uint8_t> Statement::column_blob(int i) const {
+  const auto* p = static_cast<const std::uint8_t*>(sqlite3_column_blob(stmt_.get(), i));
+  const int n = sqlite3_column_bytes(stmt_.get(), i);
+  return p && n > 0 ? std::span<const std::uint8_t>(p, static_cast<std::size_t>(n))
+                    : std::span<const std::uint8_t>();
+}
+
+int Statement::column_type(int i) const { return sqlite3_column_type(stmt_.get(), i); }
 
 std::string exec(sqlite3* db, const char* sql) {
   char* message = nullptr;
@@ -62,4 +82,4 @@ std::string last_error(sqlite3* db) {
   return sqlite3_errmsg(db);
 }
 
-}  // namespace haptoscope::session::detail
+}  // namespace haptoscope::storage
