@@ -1,0 +1,11 @@
+# haptoscope-render: the headless context provider (OSMesa) for `haptoscope render` and `figure`.
+# A separate executable because its GL overrides (gl_overrides.cpp) and libOSMesa first on the link
+# line would break GLX in the interactive viewer (DESIGN.md "Rendering").
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+add_executable(haptoscope-render
+  render_main.cpp headless_renderer.cpp osmesa_context.cpp gl_overrides.cpp ${PROJECT_SOURCE_DIR}/app/cli_args.cpp)
+# libOSMesa must come before libGL so that the gl* entry points resolve to OSMesa's.
+target_link_libraries(haptoscope-render PRIVATE PkgConfig::OSMESA haptoscope_widgets haptoscope_core
+  nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+set_target_properties(haptoscope-render PROPERTIES ENABLE_EXPORTS ON)  # glewInit, glXGetProcAddressARB visible to VTK
+haptoscope_warnings(haptoscope-render)

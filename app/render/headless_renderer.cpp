@@ -1,0 +1,131 @@
+#include "app/render/headless_renderer.hpp"
+
+#include <imgui.h>
+
+#include <memory>
+
+#include "app/render/osmesa_context.hpp"
+#include "widgets/imgui_renderer.hpp"
+#include "widgets/panel.hpp"
+#include "widgets/png_writer.hpp"
+#include "widgets/viewer_frame.hpp"
+#include "widgets/viewer_model.hpp"
+#include "widgets/viewer_ui.hpp"
+
+namespace haptoscope::app {
+
+namespace {
+
+// ImGui lays out windows over a few frames (auto-sized items, first-use sizes): draw a few, keep the last.
+constexpr int kFrames = 3;
+
+// Key codes of the GLFW backend (letters are ASCII), so that shortcuts work alike in both providers.
+void map_keys_like_glfw(ImGuiIO& io) {
+  io.KeyMap[ImGuiKey_Tab] = 258;
+  io.KeyMap[ImGuiKey_LeftArrow] = 263;
+  io.KeyMap[ImGuiKey_RightArrow] = 262;
+  io.KeyMap[ImGuiKey_UpArrow] = 265;
+  io.KeyMap[ImGuiKey_DownArrow] = 264;
+  io.KeyMap[ImGuiKey_Home] = 268;
+  io.KeyMap[ImGuiKey_End] = 269;
+  io.KeyMap[ImGuiKey_Space] = 32;
+  io.KeyMap[ImGuiKey_Enter] = 257;
+  io.KeyMap[ImGuiKey_Escape] = 256;
+  io.KeyMap[ImGuiKey_Backspace] = 259;
+}
+
+struct HeadlessGui {  // ImGui context and renderer for the lifetime of one render
+  HeadlessGui(float scale) { widgets::create_imgui_context({scale, ""}); }
+  ~HeadlessGui() {
+    if (renderer) widgets::shutdown_gl_renderer();
+    widgets::destroy_imgui_context();
+  }
+  bool renderer = false;
+};
+
+}  // namespace
+
+Result<RenderOutcome> render_recipe(RenderRequest request) {
+  widgets::FigureRecipe& recipe = request.recipe;
+  const std::string& png_path = request.png_path;
+  const bool check_hashes = request.check_hashes;
+  if (recipe.panel != "window" && !widgets::find_panel(recipe.panel)) {
+    std::string names;
+    for (const auto& p : widgets::panels()) names += std::string(names.empty() ? "" : ", ") + p.name;
+    return Error{"render: unknown panel \"" + recipe.panel + "\" (expected window, " + names + ")"};
+  }
+  const int width = recipe.width * recipe.scale, height = recipe.height * recipe.scale;
+  auto context = OsMesaContext::create(width, height);
+  if (!context) return context.error();
+  HeadlessGui gui(static_cast<float>(recipe.scale));
+  if (Status s = widgets::init_gl_renderer(); !s) return s.error();
+  gui.renderer = true;
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(static_cast<float>(width), static_cast<float>(height));
+  io.DeltaTime = 1.0f / 60.0f;
+  map_keys_like_glfw(io);
+
+  auto model = std::make_unique<widgets::ViewerModel>();
+  model->configure(request.session_method ? std::nullopt : std::optional(recipe.method), recipe.params);
+  if (Status s = model->open_database(recipe.database_path); !s) return s.error();
+  if (check_hashes && !recipe.database_hash.empty() &&
+      recipe.database_hash != model->database()->info.content_hash)
+    return Error{recipe.database_path + ": the database changed since the figure was made (content hash " +
+                 model->database()->info.content_hash + ", recipe has " + recipe.database_hash + ")"};
+  if (Status s = model->open_session(recipe.session_path); !s) return s.error();
+  const std::string session_hash = widgets::session_content_hash(*model->session());
+  if (check_hashes && !recipe.session_hash.empty() && recipe.session_hash != session_hash)
+    return Error{recipe.session_path + ": the session's measurements changed since the figure was made"};
+  if (recipe.step >= model->steps())
+    return Error{"render: --step " + std::to_string(recipe.step) + " is past the session's last step " +
+                 std::to_string(model->steps() - 1)};
+  recipe.method = model->method();
+  model->wait_for_run();
+  if (model->run_summary().state == engine::RunState::failed)
+    return Error{"render: recognition failed: " + model->run_summary().error};
+  if (!model->snapshot(recipe.step)) {
+    const auto* error = model->log().last_error();
+    return Error{"render: no results for step " + std::to_string(recipe.step) +
+                 (error ? " (" + error->text + ")" : std::string())};
+  }
+  model->set_step(recipe.step);
+  model->select_hypothesis(recipe.selected_id);
+
+  RenderOutcome outcome;
+  outcome.from_cache = model->run_summary().from_cache;
+  auto ui = std::make_unique<widgets::ViewerUi>();
+  ui->scale = static_cast<float>(recipe.scale);
+  ui->headless = true;
+  if (recipe.panel != "window") ui->only_panel = recipe.panel;
+  widgets::PanelContext ctx{*model, *ui};
+  for (const auto& p : widgets::panels())
+    if (p.load_settings && recipe.panel_settings.contains(p.name))
+      p.load_settings(ctx, recipe.panel_settings[p.name]);
+
+  for (int frame = 0; frame < kFrames; ++frame) {
+    widgets::begin_imgui_frame();
+    (void)widgets::draw_viewer_frame(*model, *ui);
+    widgets::end_imgui_frame(width, height);
+  }
+  const auto pixels = widgets::read_framebuffer_rgba(width, height);
+  if (Status s = widgets::write_png(png_path, width, height, pixels); !s) return s.error();
+  outcome.width = width;
+  outcome.height = height;
+  outcome.png_path = png_path;
+
+  if (request.write_recipe) {
+    recipe.session_hash = session_hash;
+    recipe.database_hash = model->database()->info.content_hash;
+    recipe.panel_settings = nlohmann::json::object();
+    for (const auto& p : widgets::panels())
+      if (p.save_settings && (recipe.panel == "window" || recipe.panel == p.name))
+        recipe.panel_settings[p.name] = p.save_settings(ctx);
+    outcome.recipe_path = widgets::recipe_path_for(png_path);
+    if (Status s = widgets::save_recipe(recipe, outcome.recipe_path); !s) return s.error();
+  }
+  ui.reset();  // GL resources go while the context is current
+  model.reset();
+  return outcome;
+}
+
+}  // namespace haptoscope::app

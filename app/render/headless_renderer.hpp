@@ -1,0 +1,30 @@
+#pragma once
+// Renders a figure recipe headlessly (OSMesa): opens the session and database, runs (or loads from
+// the results cache) the recognition, draws the viewer frame with the recipe's panel, step, camera
+// and layers at width*scale x height*scale pixels by re-rendering (not scaling an image), and writes
+// the PNG plus its recipe (with the panels' settings as rendered) beside it.
+
+#include <string>
+
+#include "core/common/result.hpp"
+#include "widgets/figure_recipe.hpp"
+
+namespace haptoscope::app {
+
+struct RenderOutcome {
+  int width = 0, height = 0;  // pixels written
+  std::string png_path, recipe_path;
+  bool from_cache = false;  // the recognition results came from the session's results table
+};
+
+struct RenderRequest {
+  widgets::FigureRecipe recipe;
+  std::string png_path;
+  bool session_method = false;  // ignore recipe.method: the session's default (render without --method)
+  bool check_hashes = false;    // the session and database must match the recipe's hashes (figure)
+  bool write_recipe = true;     // the recipe beside the PNG
+};
+
+[[nodiscard]] Result<RenderOutcome> render_recipe(RenderRequest request);
+
+}  // namespace haptoscope::app

@@ -1,0 +1,41 @@
+#pragma once
+// A viewer panel: one ImGui window drawn from the model's current snapshot (immediate mode: no cached
+// copies of the data; VTK views keep only GL resources and rebuild their input when the snapshot
+// changes). Panels are listed in panels.cpp; widgets/README.md says how to add one.
+
+#include <nlohmann/json.hpp>
+#include <span>
+
+#include "widgets/viewer_model.hpp"
+#include "widgets/viewer_ui.hpp"
+
+namespace haptoscope::widgets {
+
+struct PanelContext {
+  ViewerModel& model;
+  ViewerUi& ui;
+};
+
+struct PanelRect {  // default placement as fractions of the work area (below the menu bar)
+  float x = 0, y = 0, w = 1, h = 1;
+};
+
+struct PanelInfo {
+  const char* name;   // stable id for --panel, recipes and ui.open: "scene", "timeline", ...
+  const char* title;  // window title
+  PanelRect rect;
+  void (*draw)(PanelContext&);  // inside ImGui::Begin/End of the panel's window
+  // Optional: view settings for figure recipes (camera, layers). nullptr when the panel has none.
+  nlohmann::json (*save_settings)(PanelContext&) = nullptr;
+  void (*load_settings)(PanelContext&, const nlohmann::json&) = nullptr;
+};
+
+[[nodiscard]] std::span<const PanelInfo> panels();
+[[nodiscard]] const PanelInfo* find_panel(const std::string& name);  // nullptr if unknown
+
+// The panels (one file each: widgets/<name>_panel.cpp).
+void draw_scene_panel(PanelContext& ctx);
+nlohmann::json save_scene_settings(PanelContext& ctx);
+void load_scene_settings(PanelContext& ctx, const nlohmann::json& settings);
+
+}  // namespace haptoscope::widgets

@@ -1,0 +1,211 @@
+// 3-D Scene panel: the cumulative contact cloud coloured by acquisition step with the current step's
+// points highlighted, the free-space cloud (toggle, opacity), the selected hypothesis's object at its
+// pose (top-1 when nothing is selected) and the ground-truth object as a ghost.
+
+#include <imgui.h>
+#include <vtkRenderer.h>
+
+#include <memory>
+#include <optional>
+
+#include "widgets/panel.hpp"
+#include "widgets/point_layer.hpp"
+#include "widgets/vtk_view.hpp"
+
+namespace haptoscope::widgets {
+
+namespace {
+
+struct SceneLayers {
+  bool contacts = true;
+  bool current_step = true;
+  bool free_space = false;
+  bool hypothesis = true;
+  bool ground_truth = false;
+  float free_opacity = 0.35f;
+  float point_size = 5.0f;  // pixels at scale 1
+};
+
+struct ScenePanelState {
+  std::unique_ptr<VtkView> view;
+  std::unique_ptr<PointLayer> contacts, current, free_space, hypothesis, truth;
+  std::shared_ptr<const engine::StepResult> built_for;  // the snapshot the layers show
+  std::int64_t built_selection = -2;
+  bool camera_set = false;
+  std::optional<CameraSettings> pending_camera;  // from a recipe, applied on the next frame
+  SceneLayers layers;
+};
+
+void create_view(ScenePanelState& s) {
+  s.view = std::make_unique<VtkView>();
+  vtkRenderer* r = s.view->renderer();
+  s.free_space = std::make_unique<PointLayer>(r);
+  s.truth = std::make_unique<PointLayer>(r);
+  s.hypothesis = std::make_unique<PointLayer>(r);
+  s.contacts = std::make_unique<PointLayer>(r);
+  s.current = std::make_unique<PointLayer>(r);
+}
+
+// The hypothesis the scene shows: the selection, else the top-1.
+const recognition::TrackedHypothesis* shown_hypothesis(const ViewerModel& model) {
+  if (const auto* h = model.selected_hypothesis()) return h;
+  const auto& snap = model.current();
+  return snap && !snap->hypotheses.empty() ? &snap->hypotheses.front() : nullptr;
+}
+
+void rebuild_layers(ScenePanelState& s, const ViewerModel& model) {
+  const auto& snap = model.current();
+  s.built_for = snap;
+  s.built_selection = model.selected_id();
+  const geometry::Cloud none;
+  if (!snap) {
+    for (PointLayer* l :
+         {s.contacts.get(), s.current.get(), s.free_space.get(), s.hypothesis.get(), s.truth.get()})
+      l->set_points(none, {}, {});
+    return;
+  }
+  // Contacts: older points coloured by acquisition step, this step's points apart (highlighted).
+  geometry::Cloud older, newest;
+  std::vector<Rgb> older_colours;
+  const double last = std::max(1, snap->steps - 1);
+  for (std::size_t i = 0; i < snap->cumulative_cloud.size(); ++i) {
+    const int acquired = i < snap->acquired_step.size() ? snap->acquired_step[i] : 0;
+    if (acquired == snap->step) {
+      newest.push_back(snap->cumulative_cloud[i]);
+    } else {
+      older.push_back(snap->cumulative_cloud[i]);
+      older_colours.push_back(viridis(acquired / last));
+    }
+  }
+  s.contacts->set_points(older, older_colours, {});
+  s.current->set_points(newest, {}, kCurrentStepColour);
+  s.free_space->set_points(snap->free_space_cloud, {}, kFreeSpaceColour);
+
+  const database::Database* db = model.database();
+  const auto* h = shown_hypothesis(model);
+  if (db && h && h->hypothesis.object >= 0 &&
+      static_cast<std::size_t>(h->hypothesis.object) < db->objects.size())
+    s.hypothesis->set_points(db->objects[static_cast<std::size_t>(h->hypothesis.object)].model.fine_points,
+                             {}, kHypothesisColour, h->hypothesis.T_world_object);
+  else
+    s.hypothesis->set_points(none, {}, {});
+
+  const session::Session* session = model.session();
+  std::optional<std::size_t> truth_object;
+  if (db && session && session->has_ground_truth) truth_object = db->find(session->ground_truth.object);
+  const auto& truth_poses = session ? session->ground_truth.T_world_object : std::vector<geometry::Pose>{};
+  if (truth_object && static_cast<std::size_t>(snap->step) < truth_poses.size())
+    s.truth->set_points(db->objects[*truth_object].model.fine_points, {}, kGroundTruthColour,
+                        truth_poses[static_cast<std::size_t>(snap->step)]);
+  else
+    s.truth->set_points(none, {}, {});
+}
+
+void apply_style(ScenePanelState& s, float scale) {
+  const SceneLayers& l = s.layers;
+  const float size = l.point_size * scale;
+  s.contacts->set_style(size, 1.0f, true);
+  s.current->set_style(size * 1.4f, 1.0f, true);
+  s.free_space->set_style(size * 0.8f, l.free_opacity, false);
+  s.hypothesis->set_style(std::max(1.0f, size * 0.5f), 0.85f, false);
+  s.truth->set_style(std::max(1.0f, size * 0.5f), 0.25f, false);
+  s.contacts->set_visible(l.contacts);
+  s.current->set_visible(l.contacts && l.current_step);
+  s.free_space->set_visible(l.free_space);
+  s.hypothesis->set_visible(l.hypothesis);
+  s.truth->set_visible(l.ground_truth);
+}
+
+void draw_toolbar(ScenePanelState& s) {
+  SceneLayers& l = s.layers;
+  ImGui::Checkbox("contacts", &l.contacts);
+  ImGui::SameLine();
+  ImGui::Checkbox("this step", &l.current_step);
+  ImGui::SameLine();
+  ImGui::Checkbox("free space", &l.free_space);
+  if (l.free_space) {
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(ImGui::GetFontSize() * 5);
+    ImGui::SliderFloat("##opacity", &l.free_opacity, 0.05f, 1.0f, "opacity %.2f");
+  }
+  ImGui::SameLine();
+  ImGui::Checkbox("hypothesis", &l.hypothesis);
+  ImGui::SameLine();
+  ImGui::Checkbox("ground truth", &l.ground_truth);
+  if (ImGui::Button("reset")) s.view->reset_camera();
+  const char* labels[3] = {"X", "Y", "Z"};
+  for (int axis = 0; axis < 3; ++axis) {
+    ImGui::SameLine();
+    if (ImGui::Button(labels[axis])) s.view->view_along(axis, ImGui::GetIO().KeyShift);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("look along +%s (shift: -%s)", labels[axis], labels[axis]);
+  }
+  ImGui::SameLine();
+  ImGui::TextDisabled("drag: orbit, right drag: pan, wheel: zoom");
+}
+
+}  // namespace
+
+void draw_scene_panel(PanelContext& ctx) {
+  auto& s = ctx.ui.panel_state<ScenePanelState>("scene");
+  if (!s.view) create_view(s);
+  draw_toolbar(s);
+  if (s.built_for != ctx.model.current() || s.built_selection != ctx.model.selected_id())
+    rebuild_layers(s, ctx.model);
+  apply_style(s, ctx.ui.scale);
+  if (s.pending_camera) {
+    s.view->set_camera(*s.pending_camera);
+    s.pending_camera.reset();
+    s.camera_set = true;
+  } else if (!s.camera_set && s.built_for && !s.built_for->cumulative_cloud.empty()) {
+    s.view->reset_camera();
+    s.camera_set = true;
+  }
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const ImVec2 corner = ImGui::GetCursorScreenPos();
+  s.view->show(avail.x, avail.y);
+  if (!ctx.model.current()) {
+    const char* why = !ctx.model.session()    ? "no session open"
+                      : !ctx.model.database() ? "no database open: no results"
+                                              : "step not computed yet";
+    ImGui::GetWindowDrawList()->AddText(ImVec2(corner.x + 8, corner.y + 8), IM_COL32(220, 220, 220, 255),
+                                        why);
+  }
+}
+
+nlohmann::json save_scene_settings(PanelContext& ctx) {
+  auto& s = ctx.ui.panel_state<ScenePanelState>("scene");
+  const SceneLayers& l = s.layers;
+  nlohmann::json j;
+  if (s.view) {
+    j["camera"] = to_json(s.view->camera());
+    const ViewRect& r = s.view->last_rect();
+    j["view_rect"] = {r.x, r.y, r.w, r.h};
+  }
+  j["layers"] = {{"contacts", l.contacts},         {"current_step", l.current_step},
+                 {"free_space", l.free_space},     {"hypothesis", l.hypothesis},
+                 {"ground_truth", l.ground_truth}, {"free_opacity", l.free_opacity},
+                 {"point_size", l.point_size}};
+  return j;
+}
+
+void load_scene_settings(PanelContext& ctx, const nlohmann::json& j) {
+  auto& s = ctx.ui.panel_state<ScenePanelState>("scene");
+  if (j.contains("camera")) s.pending_camera = camera_from_json(j["camera"]);
+  if (!j.contains("layers") || !j["layers"].is_object()) return;
+  const auto& l = j["layers"];
+  auto flag = [&](const char* key, bool& out) {
+    if (l.contains(key) && l[key].is_boolean()) out = l[key].get<bool>();
+  };
+  auto number = [&](const char* key, float& out) {
+    if (l.contains(key) && l[key].is_number()) out = l[key].get<float>();
+  };
+  flag("contacts", s.layers.contacts);
+  flag("current_step", s.layers.current_step);
+  flag("free_space", s.layers.free_space);
+  flag("hypothesis", s.layers.hypothesis);
+  flag("ground_truth", s.layers.ground_truth);
+  number("free_opacity", s.layers.free_opacity);
+  number("point_size", s.layers.point_size);
+}
+
+}  // namespace haptoscope::widgets

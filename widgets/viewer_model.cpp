@@ -1,0 +1,163 @@
+#include "widgets/viewer_model.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+#include "core/session/session_store.hpp"
+
+namespace haptoscope::widgets {
+
+ViewerModel::ViewerModel() = default;
+
+ViewerModel::~ViewerModel() {
+  engine_.cancel();
+  engine_.wait();
+}
+
+int ViewerModel::steps() const { return session_ ? static_cast<int>(session_->steps.size()) : 0; }
+
+Status ViewerModel::open_session(const std::string& path) {
+  auto read = session::read_session(path);
+  if (!read) {
+    log_.error("cannot open session: " + read.error().message);
+    return read.error();
+  }
+  engine_.cancel();
+  engine_.wait();  // the run refers to the old session
+  session_ = std::make_unique<session::Session>(std::move(*read));
+  session_path_ = path;
+  if (!method_explicit_) method_ = engine::default_method(session_->metadata);
+  step_ = 0;
+  selected_id_ = -1;
+  current_.reset();
+  published_ = 0;
+  summary_ = {};
+  log_.info("opened session " + path + " (" + std::to_string(session_->steps.size()) + " steps)");
+  if (database_) return restart_engine();
+  log_.info("open a database (File > Open database, --db) to run the recognition");
+  return ok_status();
+}
+
+Status ViewerModel::open_database(const std::string& path) {
+  auto loaded = database::load_database(path);
+  if (!loaded) {
+    log_.error("cannot open database: " + loaded.error().message);
+    return loaded.error();
+  }
+  engine_.cancel();
+  engine_.wait();
+  database_ = std::make_unique<database::Database>(std::move(*loaded));
+  database_path_ = path;
+  log_.info("opened database " + path + " (" + std::to_string(database_->objects.size()) + " objects)");
+  if (session_) return restart_engine();
+  return ok_status();
+}
+
+Status ViewerModel::restart_engine() {
+  if (!session_ || !database_) return Error{"restart: open a session and a database first"};
+  current_.reset();
+  published_ = 0;
+  Status started = engine_.start(*session_, *database_, method_, params_);
+  summary_ = engine_.summary();
+  last_state_ = summary_.state;
+  if (!started) {
+    log_.error("recognition not started: " + started.error().message);
+    return started;
+  }
+  log_.info(std::string("recognition started: ") + recognition::to_string(method_) + ", params hash " +
+            recognition::params_hash(params_));
+  return ok_status();
+}
+
+void ViewerModel::cancel_engine() {
+  if (!engine_.running()) return;
+  engine_.cancel();
+  log_.info("recognition cancelled");
+}
+
+void ViewerModel::configure(std::optional<recognition::Method> method,
+                            const recognition::RecognitionParams& params) {
+  if (method) method_ = *method;
+  method_explicit_ = method.has_value();
+  params_ = params;
+}
+
+void ViewerModel::set_params(const recognition::RecognitionParams& params) {
+  if (Status valid = recognition::validate(params); !valid) {
+    log_.error(valid.error().message);
+    return;
+  }
+  params_ = params;
+  if (session_ && database_) (void)restart_engine();
+}
+
+void ViewerModel::set_method(recognition::Method method) {
+  method_ = method;
+  method_explicit_ = true;
+  if (session_ && database_) (void)restart_engine();
+}
+
+void ViewerModel::set_step(int step) {
+  step_ = std::clamp(step, 0, std::max(0, steps() - 1));
+  current_ = engine_.at(step_);
+}
+
+void ViewerModel::select_hypothesis(std::int64_t id) { selected_id_ = id; }
+
+std::shared_ptr<const engine::StepResult> ViewerModel::snapshot(int step) const { return engine_.at(step); }
+
+void ViewerModel::poll() {
+  published_ = engine_.published();
+  if (!current_ || current_->step != step_) current_ = engine_.at(step_);
+  summary_ = engine_.summary();
+  if (summary_.state != last_state_) {
+    last_state_ = summary_.state;
+    switch (summary_.state) {
+      case engine::RunState::finished:
+        log_.info(std::string("recognition finished") +
+                  (summary_.from_cache ? " (from the results cache)" : "") + ": " +
+                  std::to_string(summary_.published) + " steps");
+        if (!summary_.cache_error.empty()) log_.warning("stored results not used: " + summary_.cache_error);
+        if (!summary_.from_cache && !summary_.stored && !summary_.store_error.empty())
+          log_.warning("results not stored: " + summary_.store_error);
+        break;
+      case engine::RunState::failed:
+        log_.error("recognition failed: " + summary_.error);
+        break;
+      default:
+        break;
+    }
+  }
+}
+
+const recognition::TrackedHypothesis* ViewerModel::selected_hypothesis() const {
+  const int rank = selected_rank();
+  return rank < 0 ? nullptr : &current_->hypotheses[static_cast<std::size_t>(rank)];
+}
+
+int ViewerModel::selected_rank() const {
+  if (!current_ || selected_id_ < 0) return -1;
+  for (std::size_t i = 0; i < current_->hypotheses.size(); ++i)
+    if (current_->hypotheses[i].hypothesis.id == selected_id_) return static_cast<int>(i);
+  return -1;
+}
+
+bool ViewerModel::wait_for_step(int step) {
+  while (!engine_.at(step)) {
+    if (!engine_.running()) {
+      poll();
+      return engine_.at(step) != nullptr;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  poll();
+  return true;
+}
+
+void ViewerModel::wait_for_run() {
+  engine_.wait();
+  poll();
+}
+
+}  // namespace haptoscope::widgets

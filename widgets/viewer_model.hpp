@@ -1,0 +1,93 @@
+#pragma once
+// The viewer's documents and selection, owned by the GUI thread (DESIGN.md "Threads"): the open
+// session and database, the engine that runs the recognition in its worker, the current step and the
+// selected hypothesis. poll() reads the engine's published snapshots without waiting; panels read
+// the model and never modify the engine directly (they call the model's actions).
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/result.hpp"
+#include "core/database/database.hpp"
+#include "core/engine/engine.hpp"
+#include "core/recognition/recognition_params.hpp"
+#include "core/recognition/recognizer.hpp"
+#include "core/session/session_types.hpp"
+#include "widgets/viewer_log.hpp"
+
+namespace haptoscope::widgets {
+
+class ViewerModel {
+ public:
+  ViewerModel();
+  ~ViewerModel();  // cancels the engine before the session and database go
+  ViewerModel(const ViewerModel&) = delete;
+  ViewerModel& operator=(const ViewerModel&) = delete;
+
+  // Actions (GUI thread). A failure is returned and logged; the previous document stays open.
+  Status open_session(const std::string& path);
+  Status open_database(const std::string& path);
+  // Cancels a running run and starts the engine with the current method and parameters (a stored
+  // run for that key is served from the session's results cache). Needs a session and a database.
+  Status restart_engine();
+  void cancel_engine();
+  // Method and parameters for the next start, without starting (headless rendering before opening).
+  // An explicit method is kept when a session opens (otherwise the session's default is taken).
+  // nullopt: the session's default method (bricpsf, bricpsf-movable for movable sessions).
+  void configure(std::optional<recognition::Method> method, const recognition::RecognitionParams& params);
+  void set_params(const recognition::RecognitionParams& params);  // restarts when ready
+  void set_method(recognition::Method method);                    // restarts when ready
+  void set_step(int step);                                        // clamped to the session's steps
+  void select_hypothesis(std::int64_t id);                        // -1: none
+
+  // Once per frame: takes the engine's newest state (never blocks on the worker).
+  void poll();
+
+  // Read-only state for the panels.
+  [[nodiscard]] const session::Session* session() const { return session_.get(); }
+  [[nodiscard]] const database::Database* database() const { return database_.get(); }
+  [[nodiscard]] const std::string& session_path() const { return session_path_; }
+  [[nodiscard]] const std::string& database_path() const { return database_path_; }
+  [[nodiscard]] int steps() const;  // steps of the session (0 without one)
+  [[nodiscard]] int step() const { return step_; }
+  [[nodiscard]] std::int64_t selected_id() const { return selected_id_; }
+  [[nodiscard]] recognition::Method method() const { return method_; }
+  [[nodiscard]] const recognition::RecognitionParams& params() const { return params_; }
+  // The snapshot of the current step; nullptr while it is not published yet.
+  [[nodiscard]] const std::shared_ptr<const engine::StepResult>& current() const { return current_; }
+  // Snapshot of any step (nullptr if not published). Cheap: a mutex-guarded vector read.
+  [[nodiscard]] std::shared_ptr<const engine::StepResult> snapshot(int step) const;
+  [[nodiscard]] int published() const { return published_; }
+  [[nodiscard]] const engine::RunSummary& run_summary() const { return summary_; }
+  [[nodiscard]] bool engine_running() const { return summary_.state == engine::RunState::running; }
+  // The selected hypothesis in the current snapshot (nullptr if none or not in the top list).
+  [[nodiscard]] const recognition::TrackedHypothesis* selected_hypothesis() const;
+  [[nodiscard]] int selected_rank() const;  // 0-based rank of the selection in current(), -1 if absent
+  [[nodiscard]] ViewerLog& log() { return log_; }
+  [[nodiscard]] const ViewerLog& log() const { return log_; }
+
+  // Blocks until step `step` is published or the run ends (headless rendering only, never in the GUI).
+  bool wait_for_step(int step);
+  void wait_for_run();  // blocks until the engine's run ends (headless only)
+
+ private:
+  std::unique_ptr<session::Session> session_;
+  std::unique_ptr<database::Database> database_;
+  std::string session_path_, database_path_;
+  engine::Engine engine_;  // declared after the documents: destroyed (joined) first
+  recognition::Method method_ = recognition::Method::bricpsf;
+  bool method_explicit_ = false;
+  recognition::RecognitionParams params_;
+  int step_ = 0;
+  std::int64_t selected_id_ = -1;
+  std::shared_ptr<const engine::StepResult> current_;
+  int published_ = 0;
+  engine::RunSummary summary_;
+  engine::RunState last_state_ = engine::RunState::idle;
+  ViewerLog log_;
+};
+
+}  // namespace haptoscope::widgets

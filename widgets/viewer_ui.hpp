@@ -1,0 +1,33 @@
+#pragma once
+// UI-only state of the viewer (which panels are open, their view settings), owned by the GUI thread
+// next to the ViewerModel. Each panel keeps its own state struct here, created on first use:
+//   auto& s = ui.panel_state<ScenePanelState>("scene");
+
+#include <map>
+#include <memory>
+#include <string>
+
+namespace haptoscope::widgets {
+
+struct ViewerUi {
+  float scale = 1.0f;         // 1, 2, 4: fonts, paddings and point sizes are multiplied by it
+  bool headless = false;      // OSMesa / EGL: fixed layout every frame, no ini file
+  std::string only_panel;     // non-empty: draw only this panel, filling the display (render --panel)
+  bool reset_layout = false;  // place every panel at its default rect on the next frame
+  bool playing = false;       // Timeline play
+  double play_steps_per_second = 2.0;
+  double play_accumulator = 0.0;
+  std::map<std::string, bool> open;  // panel name -> window open
+
+  template <class T>
+  T& panel_state(const std::string& name) {
+    auto& slot = states_[name];
+    if (!slot) slot = std::make_shared<T>();
+    return *std::static_pointer_cast<T>(slot);
+  }
+
+ private:
+  std::map<std::string, std::shared_ptr<void>> states_;
+};
+
+}  // namespace haptoscope::widgets

@@ -1,0 +1,170 @@
+#include "widgets/vtk_view.hpp"
+
+#include <GL/glew.h>
+#include <imgui.h>
+#include <vtkCamera.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkNew.h>
+#include <vtkOpenGLFramebufferObject.h>
+#include <vtkRenderer.h>
+#include <vtkTextureObject.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace haptoscope::widgets {
+
+nlohmann::json to_json(const CameraSettings& c) {
+  return {{"position", c.position},
+          {"focal_point", c.focal_point},
+          {"view_up", c.view_up},
+          {"view_angle", c.view_angle}};
+}
+
+CameraSettings camera_from_json(const nlohmann::json& j) {
+  CameraSettings c;
+  if (!j.is_object()) return c;
+  auto vec3 = [&](const char* key, std::array<double, 3>& out) {
+    if (j.contains(key) && j[key].is_array() && j[key].size() == 3)
+      for (std::size_t i = 0; i < 3; ++i) out[i] = j[key][i].get<double>();
+  };
+  vec3("position", c.position);
+  vec3("focal_point", c.focal_point);
+  vec3("view_up", c.view_up);
+  if (j.contains("view_angle") && j["view_angle"].is_number()) c.view_angle = j["view_angle"].get<double>();
+  return c;
+}
+
+struct VtkView::Impl {
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+  int width = 0, height = 0;
+
+  Impl() {
+    window->SetOwnContext(false);  // the provider (GLFW, OSMesa) owns the context
+    window->SetIsCurrent(true);
+    window->SetMultiSamples(0);
+    window->SetFrameBlitModeToNoBlit();  // the image stays in the render framebuffer
+    window->SetMapped(1);
+    window->SwapBuffersOff();
+    renderer->SetBackground(0.13, 0.14, 0.16);
+    renderer->SetBackgroundAlpha(1.0);
+    window->AddRenderer(renderer);
+  }
+
+  // Renders and returns the colour texture of the render framebuffer (0 on failure).
+  unsigned int render(int w, int h) {
+    if (w != width || h != height) {
+      window->SetSize(w, h);
+      width = w;
+      height = h;
+    }
+    renderer->ResetCameraClippingRange();
+    window->Render();
+    vtkOpenGLFramebufferObject* fbo = window->GetRenderFramebuffer();
+    if (!fbo) return 0;
+    vtkTextureObject* texture = fbo->GetColorAttachmentAsTextureObject(0);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    return texture ? texture->GetHandle() : 0;
+  }
+};
+
+VtkView::VtkView() : impl_(std::make_unique<Impl>()) {}
+
+VtkView::~VtkView() { impl_->window->Finalize(); }
+
+vtkRenderer* VtkView::renderer() { return impl_->renderer; }
+
+void VtkView::show(float width, float height) {
+  const ImGuiIO& io = ImGui::GetIO();
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  width = std::floor(width);
+  height = std::floor(height);
+  if (width < 1.0f || height < 1.0f) return;
+  rect_ = {origin.x, origin.y, width, height};
+
+  ImGui::InvisibleButton("##vtk_view", ImVec2(width, height),
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                             ImGuiButtonFlags_MouseButtonMiddle);
+  vtkCamera* camera = impl_->renderer->GetActiveCamera();
+  if (ImGui::IsItemActive() && (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
+    if (ImGui::IsMouseDown(ImGuiMouseButton_Left) && !io.KeyShift) {
+      camera->Azimuth(-0.4 * io.MouseDelta.x);
+      camera->Elevation(0.4 * io.MouseDelta.y);
+      camera->OrthogonalizeViewUp();
+    } else {  // pan in the focal plane
+      double pos[3], focal[3], up[3], dir[3], right[3];
+      camera->GetPosition(pos);
+      camera->GetFocalPoint(focal);
+      camera->GetViewUp(up);
+      for (int i = 0; i < 3; ++i) dir[i] = focal[i] - pos[i];
+      const double dist = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+      right[0] = dir[1] * up[2] - dir[2] * up[1];
+      right[1] = dir[2] * up[0] - dir[0] * up[2];
+      right[2] = dir[0] * up[1] - dir[1] * up[0];
+      const double rn = std::sqrt(right[0] * right[0] + right[1] * right[1] + right[2] * right[2]);
+      const double per_pixel = 2.0 * dist * std::tan(camera->GetViewAngle() * M_PI / 360.0) / height;
+      for (int i = 0; i < 3; ++i) {
+        const double shift =
+            per_pixel * (-io.MouseDelta.x * right[i] / std::max(rn, 1e-12) + io.MouseDelta.y * up[i]);
+        pos[i] += shift;
+        focal[i] += shift;
+      }
+      camera->SetPosition(pos);
+      camera->SetFocalPoint(focal);
+    }
+  }
+  if (ImGui::IsItemHovered() && io.MouseWheel != 0.0f) camera->Dolly(std::pow(1.15, io.MouseWheel));
+
+  const float fb_scale = io.DisplayFramebufferScale.x > 0 ? io.DisplayFramebufferScale.x : 1.0f;
+  const unsigned int texture =
+      impl_->render(static_cast<int>(width * fb_scale), static_cast<int>(height * fb_scale));
+  if (texture != 0)
+    ImGui::GetWindowDrawList()->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(texture)),
+                                         origin, ImVec2(origin.x + width, origin.y + height), ImVec2(0, 1),
+                                         ImVec2(1, 0));
+}
+
+void VtkView::reset_camera() {
+  view_along(1, false);  // from -y towards +y, z up, then a little from above and the side
+  vtkCamera* camera = impl_->renderer->GetActiveCamera();
+  camera->Elevation(25.0);
+  camera->Azimuth(-30.0);
+  camera->OrthogonalizeViewUp();
+  impl_->renderer->ResetCamera();
+}
+
+void VtkView::view_along(int axis, bool negative) {
+  vtkCamera* camera = impl_->renderer->GetActiveCamera();
+  double dir[3] = {0, 0, 0};  // the camera looks along dir
+  dir[axis] = negative ? -1.0 : 1.0;
+  camera->SetFocalPoint(0, 0, 0);
+  camera->SetPosition(-dir[0], -dir[1], -dir[2]);
+  if (axis == 2)
+    camera->SetViewUp(0, 1, 0);
+  else
+    camera->SetViewUp(0, 0, 1);
+  camera->SetViewAngle(30.0);
+  impl_->renderer->ResetCamera();
+}
+
+CameraSettings VtkView::camera() const {
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  CameraSettings c;
+  cam->GetPosition(c.position.data());
+  cam->GetFocalPoint(c.focal_point.data());
+  cam->GetViewUp(c.view_up.data());
+  c.view_angle = cam->GetViewAngle();
+  return c;
+}
+
+void VtkView::set_camera(const CameraSettings& c) {
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  cam->SetPosition(c.position.data());
+  cam->SetFocalPoint(c.focal_point.data());
+  cam->SetViewUp(c.view_up.data());
+  cam->SetViewAngle(c.view_angle);
+}
+
+}  // namespace haptoscope::widgets
