@@ -36,6 +36,7 @@ find_package(octomap REQUIRED)  # occupancy octree, private to core/mapping
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)  # heat map figures (core/features)
 
 add_subdirectory(core)
+add_subdirectory(widgets)  # the viewer's panels (ImGui + VTK)
 add_subdirectory(app)
 
 if(HAPTOSCOPE_BUILD_TESTS)
