@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   if (command == "view") return haptoscope::app::run_view(rest);
   if (command == "render") return haptoscope::app::run_render(rest);
   if (command == "figure") return haptoscope::app::run_figure(rest);
+  if (command.size() > 9 && command.ends_with(".hsession")) return haptoscope::app::run_view(args);
   std::fprintf(stderr, "haptoscope: unknown command \"%s\" (see: haptoscope --help)\n", command.c_str());
   return 2;
 }
