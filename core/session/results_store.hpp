@@ -46,6 +46,7 @@ struct StoredRun {
   std::string params_json;        // recognition::params_to_json
   std::uint64_t seed = 0;         // the seed the run used
   std::string database;           // content hash of the object database it ran against
+  std::string annotations;        // annotation hash the run honoured ("" none; core/annotation)
   std::vector<StoredStep> steps;  // steps 0, 1, ..., in order
 };
 

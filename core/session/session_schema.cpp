@@ -1,11 +1,13 @@
 #include "core/session/session_schema.hpp"
 
 #include <array>
+#include <string>
 
 namespace haptoscope::session::detail {
 namespace {
 
-// Format version 1. Changing anything here needs a new kFormatVersion and a FORMAT.md entry.
+// Format version 1: the measurement tables, results and the unused `annotations` placeholder.
+// Changing anything here needs a new kFormatVersion and a FORMAT.md entry.
 constexpr const char* kSchemaSql = R"sql(
 CREATE TABLE metadata(
   id INTEGER PRIMARY KEY CHECK (id = 1),
@@ -101,6 +103,75 @@ CREATE TRIGGER ground_truth_poses_append_only_u BEFORE UPDATE ON ground_truth_po
 CREATE TRIGGER ground_truth_poses_append_only_d BEFORE DELETE ON ground_truth_poses BEGIN SELECT RAISE(ABORT, 'ground_truth_poses is append-only'); END;
 )sql";
 
+// Format version 2 adds the annotation layer (FORMAT.md "Annotations"): user data, never part of
+// the measurements. Created with new files, or on the first annotation write into a format 1 file
+// (together with user_version = 2, in one transaction). Built-in labels are rows with builtin = 1.
+constexpr const char* kAnnotationSchemaSql = R"sql(
+CREATE TABLE annotation_labels(
+  kind TEXT NOT NULL CHECK (kind IN ('step', 'image')),
+  label TEXT NOT NULL,
+  builtin INTEGER NOT NULL CHECK (builtin IN (0, 1)),
+  description TEXT NOT NULL,
+  PRIMARY KEY (kind, label)
+) STRICT;
+CREATE TABLE annotation_ground_truth_object(
+  id INTEGER PRIMARY KEY CHECK (id = 1),
+  object TEXT NOT NULL
+) STRICT;
+CREATE TABLE annotation_ground_truth_poses(
+  step INTEGER PRIMARY KEY,
+  T_world_object BLOB NOT NULL
+) STRICT;
+CREATE TABLE annotation_step_labels(
+  step INTEGER PRIMARY KEY,
+  label TEXT NOT NULL
+) STRICT;
+CREATE TABLE annotation_image_labels(
+  step INTEGER NOT NULL,
+  sensor_id INTEGER NOT NULL,
+  label TEXT NOT NULL,
+  PRIMARY KEY (step, sensor_id)
+) STRICT;
+CREATE TABLE annotation_sensel_masks(
+  sensor_id INTEGER PRIMARY KEY,
+  masked BLOB NOT NULL
+) STRICT;
+CREATE TABLE annotation_notes(
+  step INTEGER PRIMARY KEY,
+  text TEXT NOT NULL
+) STRICT;
+CREATE TABLE annotation_bookmarks(
+  step INTEGER PRIMARY KEY,
+  name TEXT NOT NULL
+) STRICT;
+CREATE TABLE annotation_history(
+  seq INTEGER PRIMARY KEY,
+  description TEXT NOT NULL,
+  changes TEXT NOT NULL,
+  undone INTEGER NOT NULL CHECK (undone IN (0, 1)),
+  created_utc TEXT NOT NULL
+) STRICT;
+INSERT INTO annotation_labels VALUES
+  ('step', 'valid', 1, 'the step is usable (overrides the recorder''s verdict)'),
+  ('step', 'invalid', 1, 'the step is skipped by recognition'),
+  ('step', 'slip', 1, 'the object slipped during the step'),
+  ('step', 'poor_contact', 1, 'weak or partial contact'),
+  ('image', 'edge', 1, 'the Tactile Image shows an edge'),
+  ('image', 'no_edge', 1, 'the Tactile Image shows no edge'),
+  ('image', 'saturated', 1, 'sensels past the peak of the signal curve');
+)sql";
+
+constexpr std::array<std::string_view, 4> kAnnLabelsColumns = {"kind", "label", "builtin", "description"};
+constexpr std::array<std::string_view, 2> kAnnGtObjectColumns = {"id", "object"};
+constexpr std::array<std::string_view, 2> kAnnGtPosesColumns = {"step", "T_world_object"};
+constexpr std::array<std::string_view, 2> kAnnStepLabelsColumns = {"step", "label"};
+constexpr std::array<std::string_view, 3> kAnnImageLabelsColumns = {"step", "sensor_id", "label"};
+constexpr std::array<std::string_view, 2> kAnnMasksColumns = {"sensor_id", "masked"};
+constexpr std::array<std::string_view, 2> kAnnNotesColumns = {"step", "text"};
+constexpr std::array<std::string_view, 2> kAnnBookmarksColumns = {"step", "name"};
+constexpr std::array<std::string_view, 5> kAnnHistoryColumns = {"seq", "description", "changes", "undone",
+                                                                "created_utc"};
+
 constexpr std::array<std::string_view, 10> kMetadataColumns = {
     "id",       "created_utc", "tool_version", "seed",    "preset",
     "strategy", "object",      "sensor_kind",  "movable", "notes"};
@@ -130,7 +201,7 @@ constexpr std::array<std::string_view, 6> kResultsColumns = {"method", "params_h
 constexpr std::array<std::string_view, 6> kAnnotationsColumns = {"id",        "kind",    "step",
                                                                  "sensor_id", "payload", "created_utc"};
 
-constexpr std::array<TableSpec, 9> kTables = {{
+constexpr std::array<TableSpec, 18> kTables = {{
     {"metadata", kMetadataColumns},
     {"sensors", kSensorsColumns},
     {"steps", kStepsColumns},
@@ -140,12 +211,34 @@ constexpr std::array<TableSpec, 9> kTables = {{
     {"ground_truth_poses", kGtPosesColumns},
     {"results", kResultsColumns},
     {"annotations", kAnnotationsColumns},
+    // format 2
+    {"annotation_labels", kAnnLabelsColumns},
+    {"annotation_ground_truth_object", kAnnGtObjectColumns},
+    {"annotation_ground_truth_poses", kAnnGtPosesColumns},
+    {"annotation_step_labels", kAnnStepLabelsColumns},
+    {"annotation_image_labels", kAnnImageLabelsColumns},
+    {"annotation_sensel_masks", kAnnMasksColumns},
+    {"annotation_notes", kAnnNotesColumns},
+    {"annotation_bookmarks", kAnnBookmarksColumns},
+    {"annotation_history", kAnnHistoryColumns},
 }};
+constexpr std::size_t kFormat1Tables = 9;
+
+const std::string kFullSchemaSql = std::string(kSchemaSql) + kAnnotationSchemaSql;
 
 }  // namespace
 
-const char* schema_sql() { return kSchemaSql; }
+const char* schema_sql() { return kFullSchemaSql.c_str(); }
 
-std::span<const TableSpec> schema_tables() { return kTables; }
+const char* annotation_schema_sql() { return kAnnotationSchemaSql; }
+
+std::span<const TableSpec> schema_tables(int format_version) {
+  return format_version >= 2 ? std::span<const TableSpec>(kTables)
+                             : std::span<const TableSpec>(kTables).first(kFormat1Tables);
+}
+
+std::span<const TableSpec> annotation_tables() {
+  return std::span<const TableSpec>(kTables).subspan(kFormat1Tables);
+}
 
 }  // namespace haptoscope::session::detail

@@ -42,13 +42,13 @@ void harden(sqlite3* db) {
   storage::harden(db, limits);
 }
 
-Status check_schema(sqlite3* db, const std::string& path) {
+Status check_schema(sqlite3* db, const std::string& path, int format_version) {
   Statement type(db, "SELECT type FROM sqlite_schema WHERE name = ?1");
   Statement cols(db, "SELECT name FROM pragma_table_info(?1)");
   if (!type.valid() || !cols.valid())
     return make_error(path, "schema",
                       "cannot read the schema: " + (type.valid() ? cols.error() : type.error()));
-  for (const TableSpec& table : schema_tables()) {
+  for (const TableSpec& table : schema_tables(format_version)) {
     type.reset();
     type.bind_text(1, table.name);
     const int rc = type.step();
@@ -84,8 +84,8 @@ Status check_schema(sqlite3* db, const std::string& path) {
 }  // namespace
 
 namespace {
-// The checks after opening (both modes): application_id, format version, schema.
-Status check_opened(sqlite3* db, const std::string& path);
+// The checks after opening (both modes): application_id, format version, schema. Returns the version.
+Result<int> check_opened(sqlite3* db, const std::string& path);
 }  // namespace
 
 Result<OpenedFile> open_untrusted_writable(const std::string& path) {
@@ -102,8 +102,9 @@ Result<OpenedFile> open_untrusted_writable(const std::string& path) {
   sqlite3_db_config(db.get(), SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 0, nullptr);
   if (sqlite3_db_readonly(db.get(), "main") == 1)
     return make_error(path, "", "read-only file or directory: results cannot be stored");
-  if (Status s = check_opened(db.get(), path); !s) return s.error();
-  return OpenedFile{std::move(db), kFormatVersion};
+  Result<int> version = check_opened(db.get(), path);
+  if (!version) return version.error();
+  return OpenedFile{std::move(db), *version};
 }
 
 Result<OpenedFile> open_untrusted(const std::string& path) {
@@ -133,13 +134,14 @@ Result<OpenedFile> open_untrusted(const std::string& path) {
   harden(db.get());
   if (std::string err = exec(db.get(), "PRAGMA query_only=ON"); !err.empty())
     return make_error(path, "", "cannot open: " + err);
-  if (Status s = check_opened(db.get(), path); !s) return s.error();
-  return OpenedFile{std::move(db), kFormatVersion};
+  Result<int> version = check_opened(db.get(), path);
+  if (!version) return version.error();
+  return OpenedFile{std::move(db), *version};
 }
 
 namespace {
 
-Status check_opened(sqlite3* db, const std::string& path) {
+Result<int> check_opened(sqlite3* db, const std::string& path) {
   Result<std::int64_t> app = pragma_int(db, path, "PRAGMA application_id");
   if (!app) return app.error();
   if (*app != kApplicationId)
@@ -158,13 +160,12 @@ Status check_opened(sqlite3* db, const std::string& path) {
                       "format version " + std::to_string(*version) +
                           " is not a Haptoscope session format (expected 1 ... " +
                           std::to_string(kFormatVersion) + ")");
-  // Migration policy (FORMAT.md): older formats are migrated in memory here, never on disk. Format 1
-  // is the first, so no migration step exists yet and anything older is refused.
-  if (*version < kFormatVersion)
-    return make_error(path, "",
-                      "format " + std::to_string(*version) + " is older than " +
-                          std::to_string(kFormatVersion) + " and cannot be migrated");
-  return check_schema(db, path);
+  // Migration policy (FORMAT.md): format 2 only adds the annotation tables, so a format 1 file is
+  // read as it is (no annotations); core/annotation adds the tables on the first annotation write.
+  static_assert(kFormatVersion == 2, "a new format needs its migration rule here");
+  const int v = static_cast<int>(*version);
+  if (Status s = check_schema(db, path, v); !s) return s.error();
+  return v;
 }
 
 }  // namespace
