@@ -64,6 +64,11 @@ struct RunOptions {
   bool use_cache = true;  // publish a complete stored run for the key instead of computing
   bool store = true;      // store a finished computed run in the session file
   bool maps = true;       // fill the clouds of every snapshot (also for cached runs)
+  // What the session's annotations change in the results (annotation::results_hash: invalid steps,
+  // masked sensels; "" for none). Part of the cache key: a stored run with another hash is stale and
+  // recomputed. The session passed to start() must already have them applied
+  // (annotation::annotated_session).
+  std::string annotation_hash;
 };
 
 enum class RunState { idle, running, finished, cancelled, failed };
