@@ -6,6 +6,7 @@ add_subdirectory(storage)
 add_subdirectory(features)
 add_subdirectory(recognition)
 add_subdirectory(session)
+add_subdirectory(annotation)
 add_subdirectory(sensor)
 add_subdirectory(mapping)
 add_subdirectory(sim)
@@ -17,5 +18,5 @@ add_subdirectory(eval)
 
 add_library(haptoscope_core INTERFACE)
 target_link_libraries(haptoscope_core INTERFACE
-  haptoscope_common haptoscope_assets haptoscope_geometry haptoscope_storage haptoscope_features haptoscope_recognition haptoscope_session haptoscope_sensor haptoscope_mapping haptoscope_sim
+  haptoscope_common haptoscope_assets haptoscope_geometry haptoscope_storage haptoscope_features haptoscope_recognition haptoscope_session haptoscope_annotation haptoscope_sensor haptoscope_mapping haptoscope_sim
   haptoscope_exploration haptoscope_recording haptoscope_database haptoscope_engine haptoscope_eval)
