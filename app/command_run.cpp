@@ -8,6 +8,8 @@
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
+#include "core/annotation/annotated_session.hpp"
+#include "core/annotation/annotation_store.hpp"
 #include "core/database/database.hpp"
 #include "core/engine/engine.hpp"
 #include "core/recognition/recognition_params.hpp"
@@ -140,11 +142,19 @@ int run_run(const std::vector<std::string>& args) {
     return 2;
   }
   const RunArgs& o = *options;
-  auto session = session::read_session(o.session_path);
-  if (!session) {
-    std::fprintf(stderr, "haptoscope: %s\n", session.error().message.c_str());
+  auto recorded = session::read_session(o.session_path);
+  if (!recorded) {
+    std::fprintf(stderr, "haptoscope: %s\n", recorded.error().message.c_str());
     return 2;
   }
+  // The annotations feed the run (docs/annotations.md): invalid steps skipped, masked sensels
+  // ignored, the edited ground truth for the metrics; their hash is part of the results cache key.
+  auto annotations = annotation::read_annotations(*recorded);
+  if (!annotations) {
+    std::fprintf(stderr, "haptoscope: %s\n", annotations.error().message.c_str());
+    return 2;
+  }
+  const std::optional<session::Session> session = annotation::annotated_session(*recorded, *annotations);
   auto db = database::load_database(o.db_path);
   if (!db) {
     std::fprintf(stderr, "haptoscope: %s\n", db.error().message.c_str());
@@ -161,6 +171,7 @@ int run_run(const std::vector<std::string>& args) {
   bool any_wrong = false;  // a step whose top-1 is not the true object (footnote)
   engine::RunOptions run_options;
   run_options.maps = false;  // the CLI prints no clouds
+  run_options.annotation_hash = annotation::results_hash(*recorded, *annotations);
   if (!o.json) {
     std::printf("session %s: %zu steps, ground truth %s\n", o.session_path.c_str(), session->steps.size(),
                 has_gt ? session->ground_truth.object.c_str() : "(none)");
