@@ -23,4 +23,12 @@ if(TARGET test_cli)
   target_compile_definitions(test_cli PRIVATE HAPTOSCOPE_EXE="$<TARGET_FILE:haptoscope>")
 endif()
 
+haptoscope_test_suite(viewer DEPS haptoscope_engine haptoscope_session haptoscope_mapping
+  opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)  # renders via haptoscope-render
+if(TARGET test_viewer)
+  add_dependencies(test_viewer haptoscope haptoscope-render)
+  target_compile_definitions(test_viewer PRIVATE HAPTOSCOPE_EXE="$<TARGET_FILE:haptoscope>"
+    HAPTOSCOPE_RENDER_EXE="$<TARGET_FILE:haptoscope-render>")
+endif()
+
 add_subdirectory(fuzz)
