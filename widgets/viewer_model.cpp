@@ -4,6 +4,7 @@
 #include <chrono>
 #include <thread>
 
+#include "core/annotation/annotated_session.hpp"
 #include "core/session/session_store.hpp"
 
 namespace haptoscope::widgets {
@@ -24,9 +25,16 @@ Status ViewerModel::open_session(const std::string& path) {
     return read.error();
   }
   engine_.cancel();
-  engine_.wait();  // the run refers to the old session
+  engine_.wait();        // the run refers to the old session
+  annotations_.reset();  // releases this model's lock on the previous (or the same) file first
   session_ = std::make_unique<session::Session>(std::move(*read));
   session_path_ = path;
+  if (auto store = annotation::AnnotationStore::open(*session_); store) {
+    annotations_ = std::move(*store);
+    if (annotations_->read_only()) log_.warning("annotations read-only: " + annotations_->read_only_reason());
+  } else {
+    log_.error("annotations not available: " + store.error().message);
+  }
   if (!method_explicit_) method_ = engine::default_method(session_->metadata);
   step_ = 0;
   selected_id_ = -1;
@@ -58,7 +66,13 @@ Status ViewerModel::restart_engine() {
   if (!session_ || !database_) return Error{"restart: open a session and a database first"};
   current_.reset();
   published_ = 0;
-  Status started = engine_.start(*session_, *database_, method_, params_);
+  engine_.cancel();
+  engine_.wait();  // the old run reads run_session_
+  run_annotations_ = annotations_ ? annotations_->annotations() : annotation::default_annotations();
+  run_session_ = annotation::annotated_session(*session_, run_annotations_);
+  engine::RunOptions options;
+  options.annotation_hash = annotation::results_hash(*session_, run_annotations_);
+  Status started = engine_.start(run_session_, *database_, method_, params_, std::nullopt, options);
   summary_ = engine_.summary();
   last_state_ = summary_.state;
   if (!started) {
@@ -141,6 +155,51 @@ int ViewerModel::selected_rank() const {
   for (std::size_t i = 0; i < current_->hypotheses.size(); ++i)
     if (current_->hypotheses[i].hypothesis.id == selected_id_) return static_cast<int>(i);
   return -1;
+}
+
+Status ViewerModel::edit_annotations(annotation::Edit edit) {
+  if (!annotations_) return Error{"annotate: no session open"};
+  const std::string what = edit.description;
+  Status s = annotations_->apply(std::move(edit));
+  if (!s)
+    log_.error("annotation not saved: " + s.error().message);
+  else
+    log_.info("annotated: " + what);
+  return s;
+}
+
+Status ViewerModel::undo_annotation() {
+  if (!annotations_) return Error{"undo: no session open"};
+  const std::string what = annotations_->undo_description().value_or("");
+  Status s = annotations_->undo();
+  if (!s)
+    log_.error("undo: " + s.error().message);
+  else
+    log_.info("undone: " + what);
+  return s;
+}
+
+Status ViewerModel::redo_annotation() {
+  if (!annotations_) return Error{"redo: no session open"};
+  const std::string what = annotations_->redo_description().value_or("");
+  Status s = annotations_->redo();
+  if (!s)
+    log_.error("redo: " + s.error().message);
+  else
+    log_.info("redone: " + what);
+  return s;
+}
+
+bool ViewerModel::results_stale() const {
+  if (!session_ || !annotations_ || summary_.state == engine::RunState::idle) return false;
+  const annotation::Annotations& now = annotations_->annotations();
+  return annotation::results_hash(*session_, now) != annotation::results_hash(*session_, run_annotations_) ||
+         now.ground_truth_object != run_annotations_.ground_truth_object ||
+         now.ground_truth_poses.size() != run_annotations_.ground_truth_poses.size() ||
+         !std::equal(now.ground_truth_poses.begin(), now.ground_truth_poses.end(),
+                     run_annotations_.ground_truth_poses.begin(), [](const auto& a, const auto& b) {
+                       return a.first == b.first && a.second.matrix() == b.second.matrix();
+                     });
 }
 
 bool ViewerModel::wait_for_step(int step) {

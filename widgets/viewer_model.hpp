@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/annotation/annotation_store.hpp"
 #include "core/common/result.hpp"
 #include "core/database/database.hpp"
 #include "core/engine/engine.hpp"
@@ -69,6 +70,17 @@ class ViewerModel {
   [[nodiscard]] ViewerLog& log() { return log_; }
   [[nodiscard]] const ViewerLog& log() const { return log_; }
 
+  // Annotations (issue 7, docs/annotations_viewer.md): the session's annotation layer, opened with the
+  // session; read-only (annotations()->read_only_reason()) when another editor has it. Every edit,
+  // undo and redo is one transaction in the session file. The engine runs on the annotated session
+  // (invalid steps skipped, masked sensels ignored, edited ground truth in the metrics); after an
+  // edit, results_stale() says the shown results no longer match until restart_engine().
+  [[nodiscard]] const annotation::AnnotationStore* annotations() const { return annotations_.get(); }
+  Status edit_annotations(annotation::Edit edit);
+  Status undo_annotation();
+  Status redo_annotation();
+  [[nodiscard]] bool results_stale() const;
+
   // Blocks until step `step` is published or the run ends (headless rendering only, never in the GUI).
   bool wait_for_step(int step);
   void wait_for_run();  // blocks until the engine's run ends (headless only)
@@ -77,7 +89,10 @@ class ViewerModel {
   std::unique_ptr<session::Session> session_;
   std::unique_ptr<database::Database> database_;
   std::string session_path_, database_path_;
-  engine::Engine engine_;  // declared after the documents: destroyed (joined) first
+  std::unique_ptr<annotation::AnnotationStore> annotations_;
+  session::Session run_session_;             // the annotated session the engine runs on (outlives the run)
+  annotation::Annotations run_annotations_;  // what the running results honour
+  engine::Engine engine_;                    // declared after the documents: destroyed (joined) first
   recognition::Method method_ = recognition::Method::bricpsf;
   bool method_explicit_ = false;
   recognition::RecognitionParams params_;
