@@ -1,0 +1,62 @@
+#pragma once
+// Scripted ImGui input for headless tests of interactive panels (`haptoscope render --input
+// SCRIPT.json`): clicks on named items, key presses with modifiers, typed text, and idle frames, fed
+// to ImGui frame by frame before the final frames are rendered. Panels name the items a script may
+// click with note_item("annotations.accept") right after the widget (its rect of the last frame is
+// kept), so scripts do not depend on pixel positions.
+//
+// Script: a JSON array, one object per action, in order:
+//   {"click": "annotations.accept"}         left click at the centre of a noted item
+//   {"click_at": [x, y]}                     left click at pixels (top-left origin)
+//   {"key": "Z", "ctrl": true, "shift": false}  one key (a letter or digit, Enter, Tab, Escape, ...)
+//   {"text": "slipped"}                       characters typed into the focused text field
+//   {"frames": 3}                             idle frames (layout, engine restarts)
+
+#include <imgui.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/common/result.hpp"
+
+namespace haptoscope::widgets {
+
+struct ItemRect {
+  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+// Records the rect of the last ImGui item under `id` (GUI thread; cheap, always on).
+void note_item(const std::string& id);
+[[nodiscard]] const std::map<std::string, ItemRect>& noted_items();
+
+struct InputAction {
+  enum class Kind { click, click_at, key, text, frames } kind = Kind::frames;
+  std::string item;    // click
+  float x = 0, y = 0;  // click_at
+  int key = 0;         // key: the key code (GLFW codes, as the providers map them)
+  bool ctrl = false, shift = false;
+  std::string text;
+  int frames = 1;
+};
+
+// Errors name the file, the action's index and the field.
+[[nodiscard]] Result<std::vector<InputAction>> load_input_script(const std::string& path);
+
+// Plays a script: call before_frame() before every ImGui::NewFrame(); done() once all actions ran.
+class InputPlayer {
+ public:
+  explicit InputPlayer(std::vector<InputAction> actions) : actions_(std::move(actions)) {}
+  // Sets the ImGui IO state for the next frame. An error when a click names an item no panel noted.
+  [[nodiscard]] Status before_frame(ImGuiIO& io);
+  [[nodiscard]] bool done() const { return next_ >= actions_.size() && phase_ == 0; }
+
+ private:
+  std::vector<InputAction> actions_;
+  std::size_t next_ = 0;
+  int phase_ = 0;  // 0: start the next action; 1: press; 2: release
+  int idle_left_ = 0;
+  int pending_key_ = -1;
+};
+
+}  // namespace haptoscope::widgets
