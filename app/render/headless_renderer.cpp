@@ -6,6 +6,7 @@
 
 #include "app/render/osmesa_context.hpp"
 #include "widgets/imgui_renderer.hpp"
+#include "widgets/input_script.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/png_writer.hpp"
 #include "widgets/viewer_frame.hpp"
@@ -102,6 +103,18 @@ Result<RenderOutcome> render_recipe(RenderRequest request) {
     if (p.load_settings && recipe.panel_settings.contains(p.name))
       p.load_settings(ctx, recipe.panel_settings[p.name]);
 
+  if (!request.input_script.empty()) {  // scripted input (tests of interactive panels), then kFrames
+    auto actions = widgets::load_input_script(request.input_script);
+    if (!actions) return actions.error();
+    widgets::InputPlayer player(std::move(*actions));
+    for (int frame = 0; frame < kFrames || !player.done(); ++frame) {
+      if (Status s = player.before_frame(io); !s) return s.error();
+      widgets::begin_imgui_frame();
+      (void)widgets::draw_viewer_frame(*model, *ui);
+      widgets::end_imgui_frame(width, height);
+      model->wait_for_run();  // an engine restarted by the script finishes before the next frame
+    }
+  }
   for (int frame = 0; frame < kFrames; ++frame) {
     widgets::begin_imgui_frame();
     (void)widgets::draw_viewer_frame(*model, *ui);

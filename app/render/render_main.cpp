@@ -32,6 +32,7 @@ const std::vector<FlagSpec> kRenderFlags = {
     {"set", true, "name=value: override one parameter (repeatable)"},
     {"select", true, "ID: the selected hypothesis (default: none, the scene shows the top-1)"},
     {"out", true, "FILE.png: the image; its recipe is written to FILE.json (required)"},
+    {"input", true, "SCRIPT.json: input actions played before the image is taken (widgets/input_script.hpp)"},
     {"help", false, "this text"},
 };
 constexpr const char* kRenderSynopsis =
@@ -138,6 +139,7 @@ int run_render(const std::vector<std::string>& args) {
   }
   haptoscope::app::RenderRequest request{*recipe, *out};
   request.session_method = !parsed->has("method");
+  if (auto script = parsed->get("input")) request.input_script = *script;
   return report(haptoscope::app::render_recipe(std::move(request)));
 }
 
