@@ -20,10 +20,10 @@ struct RenderOutcome {
 struct RenderRequest {
   widgets::FigureRecipe recipe;
   std::string png_path;
-  bool session_method = false;  // ignore recipe.method: the session's default (render without --method)
-  bool check_hashes = false;    // the session and database must match the recipe's hashes (figure)
-  bool write_recipe = true;     // the recipe beside the PNG
-  std::string input_script;     // non-empty: JSON input actions played first (widgets/input_script.hpp)
+  bool session_method = false;    // ignore recipe.method: the session's default (render without --method)
+  bool check_hashes = false;      // the session and database must match the recipe's hashes (figure)
+  bool write_recipe = true;       // the recipe beside the PNG
+  std::string input_script = {};  // non-empty: JSON input actions played first (widgets/input_script.hpp)
 };
 
 [[nodiscard]] Result<RenderOutcome> render_recipe(RenderRequest request);
