@@ -89,11 +89,18 @@ std::vector<TactileEdge2d> detect_edges(const std::vector<double>& compression, 
   const std::size_t n = static_cast<std::size_t>(g.rows * g.cols);
   if (g.rows < 3 || g.cols < 3 || compression.size() != n || layout.sensel_xy.size() != n) return {};
 
-  cv::Mat image(g.rows, g.cols, CV_16SC1);
+  cv::Mat smooth(g.rows, g.cols, CV_32FC1);
   for (int r = 0; r < g.rows; ++r)
     for (int c = 0; c < g.cols; ++c)
-      image.at<short>(r, c) = static_cast<short>(
-          std::lround(std::clamp(compression[static_cast<std::size_t>(g.index(r, c))], 0.0, 1.0) * kScale));
+      smooth.at<float>(r, c) = static_cast<float>(
+          std::clamp(compression[static_cast<std::size_t>(g.index(r, c))], 0.0, 1.0) * kScale);
+  if (params.blur_sigma > 0.0) {
+    const int k = params.blur_sigma > 1.0 ? 5 : 3;
+    cv::GaussianBlur(smooth, smooth, cv::Size(k, k), params.blur_sigma, params.blur_sigma,
+                     cv::BORDER_REPLICATE);
+  }
+  cv::Mat image;
+  smooth.convertTo(image, CV_16SC1);
   // Sobel with a replicated border: outside the pad the image continues as its border sensels, so the
   // border of a pressed pad is not an edge (§9.1.1).
   cv::Mat dx, dy;

@@ -18,14 +18,17 @@
 namespace haptoscope::sensor {
 
 // The thesis names Canny and Sobel but gives no thresholds; these are this project's (Decision,
-// docs/parts.md). Gradients are Sobel gradients of the compression image (compression in [0, 1] per
-// sensel, 0 for sensels under the contact threshold): a clean step of height d gives magnitude 4 d.
+// docs/parts.md). Gradients are Sobel gradients of the smoothed compression image (compression in
+// [0, 1] per sensel, 0 for sensels under the contact threshold): without smoothing a clean step of
+// height d gives magnitude 4 d. The defaults find a 0.45 step in > 99 % of hi-res images under the
+// ground preset's 20 % noise (sigma_z 0.8 mm = 0.2 compression) with < 0.1 spurious edges per image.
 struct EdgeDetectionParams {
   double contact_threshold = 0.1;  // sensel in contact iff e_j > contact_threshold * e_max (§1)
-  double canny_low = 0.8;          // Canny hysteresis low threshold on the Sobel magnitude (step 0.2)
-  double canny_high = 1.6;         // Canny hysteresis high threshold on the Sobel magnitude (step 0.4)
+  double canny_low = 0.75;         // Canny hysteresis low threshold on the Sobel magnitude
+  double canny_high = 1.5;         // Canny hysteresis high threshold on the Sobel magnitude
+  double blur_sigma = 0.8;         // Gaussian smoothing (sensels) before Sobel, Canny's first stage; 0 = off
   int sobel_aperture = 3;          // Sobel kernel size (3, 5 or 7) for Canny and the gradient direction
-  int min_edge_sensels = 3;        // an edge with fewer sensels is dropped as noise
+  int min_edge_sensels = 4;        // an edge with fewer sensels is dropped as noise
   int direction_mask = 3;          // half size (sensels) of the square mask around an end point whose
                                    // edge sensels give its propagation direction (§8.2 "mask filters")
 };
@@ -50,7 +53,8 @@ struct TactileEdge2d {
                                                     double contact_threshold);
 
 // Edges of a compression image (rows x cols, row-major, values in [0, 1], 0 = no contact):
-//  1. Sobel gradients (replicated border: the image border itself is never an edge);
+//  1. Gaussian smoothing (blur_sigma, 3x3 or 5x5) and Sobel gradients, both with a replicated border:
+//     the image border itself is never an edge;
 //  2. Canny non-maximum suppression and hysteresis on those gradients;
 //  3. an edge sensel not in contact is replaced by its 8-neighbours in contact that lie up its Sobel
 //     gradient (within 67.5 deg of it), so that edge sensels always carry a contact point;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <set>
 
 #include "core/sensor/sensor_layouts.hpp"
@@ -161,6 +162,47 @@ TEST(TactileEdges, WorldEdgeUsesTheSensorModelAndPose) {
     const Eigen::Vector2d xy = l.sensel_xy[static_cast<std::size_t>(p.sensel)];
     EXPECT_LT((p.position - image.T_world_sensor * Eigen::Vector3d(xy.x(), xy.y(), 0.002)).norm(), 1e-9);
   }
+}
+
+}  // namespace
+}  // namespace haptoscope::sensor
+
+namespace haptoscope::sensor {
+namespace {
+
+// The ground preset's 20 % noise (sigma_z 0.8 mm = 0.2 compression per contacting sensel), seeded:
+// the step is still found as one long edge and a flat patch stays (almost) edge-free.
+TEST(TactileEdges, StepAndFlatPatchUnderGroundPresetNoise) {
+  const SensorLayout l = hi_res();
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  auto noisy = [&](double c) { return std::clamp(c + noise(rng), 0.11, 1.0); };
+  int steps_found = 0, flat_edges = 0;
+  const int images = 100;
+  for (int k = 0; k < images; ++k) {
+    std::vector<double> step(static_cast<std::size_t>(l.rows * l.cols), 0.0), flat(step.size());
+    for (std::size_t j = 0; j < step.size(); ++j) {
+      flat[j] = noisy(0.6);
+      if (static_cast<int>(j) % l.cols <= 5) step[j] = noisy(0.6);
+    }
+    int long_edges = 0;
+    for (const TactileEdge2d& e : detect_edges(step, l))
+      if (e.sensels.size() >= 20) ++long_edges;
+    steps_found += long_edges == 1 ? 1 : 0;
+    flat_edges += static_cast<int>(detect_edges(flat, l).size());
+  }
+  EXPECT_GE(steps_found, 98);
+  EXPECT_LE(flat_edges, 5);
+  // Without the Gaussian stage the same noise breaks flat patches into edges.
+  EdgeDetectionParams no_blur;
+  no_blur.blur_sigma = 0.0;
+  int unblurred = 0;
+  for (int k = 0; k < 20; ++k) {
+    std::vector<double> flat(static_cast<std::size_t>(l.rows * l.cols));
+    for (double& c : flat) c = noisy(0.6);
+    unblurred += static_cast<int>(detect_edges(flat, l, no_blur).size());
+  }
+  EXPECT_GT(unblurred, 20);
 }
 
 }  // namespace
