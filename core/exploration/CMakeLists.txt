@@ -1,1 +1,1 @@
-haptoscope_module(exploration DEPS haptoscope_sim haptoscope_geometry)
+haptoscope_module(exploration DEPS haptoscope_sim haptoscope_mapping haptoscope_geometry)

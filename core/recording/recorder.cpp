@@ -1,5 +1,8 @@
 #include "core/recording/recorder.hpp"
 
+#include "core/recording/edge_following_recorder.hpp"
+#include "core/recording/recording_common.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -13,6 +16,7 @@
 #include "core/exploration/widest_unexplored_cone.hpp"
 #include "core/geometry/voxel_grid.hpp"
 #include "core/sensor/sensor_model.hpp"
+#include "core/sensor/tactile_edges.hpp"
 #include "core/session/session_store.hpp"
 #include "core/sim/corrosion.hpp"
 #include "core/sim/grasp.hpp"
@@ -28,52 +32,11 @@ using geometry::Cloud;
 using geometry::Pose;
 using geometry::Vec3;
 
-// Purposes of the derived random streams (core/common/rng.hpp): one stream per concern and step, so
-// that changing one concern (e.g. the strategy) does not change the draws of another.
-enum Purpose : std::uint64_t {
-  kObjectPose = 1,
-  kStrategy = 2,
-  kSensel = 3,
-  kEefError = 4,
-  kObjectMotion = 5,
-  kGains = 6,
-  kCorrosion = 7,
-};
-
 constexpr double kCumulativeLeaf = 0.002;  // believed cloud kept for WUC only (m)
 constexpr int kMovableMinContacts = 40;    // METHOD.md §7: valid only with > 40 contact points
 constexpr int kSingleContactPadId = 5;
 constexpr double kSensingRetreat = 0.03;  // single-pad presets: back-off after the first touch (m)     //
                                           // middle finger (2), distal link (1): id = 2 * finger + link
-
-sim::Mesh transform_mesh(const sim::Mesh& mesh, const Pose& T) {
-  sim::Mesh out = mesh;
-  for (Eigen::Vector3d& v : out.vertices) v = T * v;
-  return out;
-}
-
-Vec3 random_unit_vector(Rng& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  for (;;) {
-    const Vec3 v(n(rng), n(rng), n(rng));
-    if (v.norm() > 1e-9) return v.normalized();
-  }
-}
-
-// Uniformly distributed rotation (Shoemake 1992) and a position near the origin.
-Pose random_object_pose(Rng& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double u1 = u(rng), u2 = u(rng), u3 = u(rng);
-  const double two_pi = 2.0 * std::numbers::pi;
-  const Eigen::Quaterniond q(std::sqrt(u1) * std::cos(two_pi * u3), std::sqrt(1 - u1) * std::sin(two_pi * u2),
-                             std::sqrt(1 - u1) * std::cos(two_pi * u2),
-                             std::sqrt(u1) * std::sin(two_pi * u3));
-  std::uniform_real_distribution<double> offset(-0.02, 0.02);
-  Pose T = Pose::Identity();
-  T.linear() = q.normalized().toRotationMatrix();
-  T.translation() = Vec3(offset(rng), offset(rng), offset(rng));
-  return T;
-}
 
 // Wrist pose looking along -approach_from (z axis = approach direction) at `start`, with a roll.
 Pose wrist_pose(const Vec3& start, const Vec3& approach_dir, double roll) {
@@ -89,15 +52,6 @@ double rotate_and_touch_angle(int index, int count, double max_rotation) {
   if (count <= 1) return 0.0;
   const double span = 0.8 * max_rotation;
   return -span + 2.0 * span * index / (count - 1);
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 Status validate(const RecordOptions& o) {
@@ -188,25 +142,6 @@ class Explorer {
   int rotation_index_ = 0;
 };
 
-int count_contacts(const sensor::TactileImage& image, const sensor::SensorLayout& layout, double threshold) {
-  int n = 0;
-  for (int j = 0; j < layout.rows * layout.cols; ++j)
-    if (sensor::calibrated_signal(layout, image, j) > threshold * layout.e_max) ++n;
-  return n;
-}
-
-// Compression per sensel as the robot infers it (Eq 3.1: c = e / e_max on the rising part), 0 where
-// the signal is under the contact threshold.
-std::vector<double> measured_compressions(const sensor::TactileImage& image,
-                                          const sensor::SensorLayout& layout, double threshold) {
-  std::vector<double> c(static_cast<std::size_t>(layout.rows * layout.cols), 0.0);
-  for (int j = 0; j < layout.rows * layout.cols; ++j) {
-    const double e = sensor::calibrated_signal(layout, image, j);
-    if (e > threshold * layout.e_max) c[static_cast<std::size_t>(j)] = std::min(1.0, e / layout.e_max);
-  }
-  return c;
-}
-
 }  // namespace
 
 bool parse_strategy(const std::string& text, Strategy& out) {
@@ -218,14 +153,29 @@ bool parse_strategy(const std::string& text, Strategy& out) {
     out = Strategy::wuc;
     return true;
   }
+  if (text == "edge-following") {
+    out = Strategy::edge_following;
+    return true;
+  }
   return false;
 }
 
-const char* to_string(Strategy strategy) { return strategy == Strategy::wuc ? "wuc" : "random-grasps"; }
+const char* to_string(Strategy strategy) {
+  switch (strategy) {
+    case Strategy::wuc:
+      return "wuc";
+    case Strategy::edge_following:
+      return "edge-following";
+    case Strategy::random_grasps:
+      break;
+  }
+  return "random-grasps";
+}
 
 Result<RecordSummary> record_session(const RecordOptions& options, const ProgressFn& progress) {
   const auto started = std::chrono::steady_clock::now();
   if (Status valid = validate(options); !valid) return valid.error();
+  if (options.strategy == Strategy::edge_following) return record_edge_following(options, progress);
   Result<sim::ScenarioPreset> preset = sim::preset_by_name(options.preset);
   if (!preset) return preset.error();
   Result<sim::LoadedMesh> loaded = sim::load_mesh(options.mesh_path, options.mesh_options);
@@ -329,7 +279,7 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
         // Single-sensor free space (§8.6): rays behind every sensel's base, and through the foam of
         // the sensels the robot saw no contact on (from the measurement, not the simulation).
         sim::sensel_free_rays(layout, image.T_world_sensor,
-                              measured_compressions(image, layout, sensor_model.contact_threshold),
+                              sensor::compression_image(image, layout, sensor_model.contact_threshold),
                               gripper.geometry().link_thickness, step.free_space.ray_origins,
                               step.free_space.ray_ends);
       }

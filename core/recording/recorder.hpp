@@ -10,15 +10,23 @@
 #include <vector>
 
 #include "core/common/result.hpp"
+#include "core/exploration/exploration_request.hpp"
 #include "core/geometry/pose.hpp"
+#include "core/mapping/cumulative_edges.hpp"
 #include "core/sensor/sensor_layouts.hpp"
 #include "core/sim/mesh.hpp"
 
 namespace haptoscope::recording {
 
-enum class Strategy { random_grasps, wuc };
+enum class Strategy { random_grasps, wuc, edge_following };
 [[nodiscard]] bool parse_strategy(const std::string& text, Strategy& out);
 [[nodiscard]] const char* to_string(Strategy strategy);
+
+// Feedback from recognition to the edge follower (§8.5): called before each step with the step index,
+// the cumulative edges and the contact cloud measured so far; a returned request steers that step
+// and is written into its action text (exploration::format_request). Empty: no feedback.
+using RequestSource = std::function<std::optional<exploration::ExplorationRequest>(
+    int step, const mapping::CumulativeEdges& edges, const geometry::Cloud& believed_cloud)>;
 
 struct RecordOptions {
   std::string mesh_path;              // object mesh (already resolved from --object NAME)
@@ -36,7 +44,8 @@ struct RecordOptions {
   int rotations_per_placement = 3;  // WUC fine exploration: Rotate-and-Touch grasps per wrist pose
   std::string out_path;
   bool overwrite = false;
-  std::string notes;  // stored in the metadata (the command line, for example)
+  std::string notes;             // stored in the metadata (the command line, for example)
+  RequestSource request_source;  // edge-following only: the recogniser's requests (see RequestSource)
 };
 
 struct StepReport {
@@ -46,6 +55,7 @@ struct StepReport {
   int contact_points = 0;  // sensels over the contact threshold on the pads used for contact
   int free_points = 0;
   std::string action;
+  int cumulative_edges = 0;  // edge-following: independent cumulative edges after the step
 };
 
 struct RecordSummary {
