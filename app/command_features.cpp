@@ -8,6 +8,7 @@
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
+#include "app/features_parts.hpp"
 #include "core/assets/manifest.hpp"
 #include "core/features/feature_study.hpp"
 #include "core/features/heatmap_figure.hpp"
@@ -237,7 +238,8 @@ int study(const std::vector<std::string>& args) {
 
 int run_features(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "study") return study({args.begin() + 1, args.end()});
-  std::fprintf(stderr, "usage: haptoscope features study [--help]\n");
+  if (!args.empty() && args[0] == "edges") return features_edges({args.begin() + 1, args.end()});
+  std::fprintf(stderr, "usage: haptoscope features study|edges [--help]\n");
   return 2;
 }
 

@@ -21,9 +21,9 @@ const std::vector<FlagSpec> kRecordFlags = {
     {"object", true, "NAME: object from the assets manifest instead of --mesh"},
     {"manifest", true, "FILE: assets manifest for --object (default assets/manifest.json)"},
     {"preset", true, "ground|underwater|deep-sea|movable|corroded (required)"},
-    {"strategy", true, "random-grasps|wuc (default wuc)"},
+    {"strategy", true, "random-grasps|wuc|edge-following (default wuc; edge-following: one hi-res sensor)"},
     {"steps", true, "N: exploration steps (default 20)"},
-    {"sensor", true, "standard|hi-res pads (default: standard, hi-res for movable)"},
+    {"sensor", true, "standard|hi-res pads (default: standard, hi-res for movable and edge-following)"},
     {"motion-cm", true, "S: movable preset, object motion sigma per axis in cm (default 1)"},
     {"seed", true, "S: random seed (default 1)"},
     {"pose", true, "random|x,y,z,rx,ry,rz: initial object pose in m and rad (default random)"},
@@ -35,7 +35,8 @@ const std::vector<FlagSpec> kRecordFlags = {
 
 constexpr const char* kSynopsis =
     "haptoscope record (--mesh FILE [--units m|cm|mm] [--fit-max-length L] | --object NAME) --preset P "
-    "[--strategy random-grasps|wuc] [--steps N] [--sensor standard|hi-res] [--motion-cm S] [--seed S] "
+    "[--strategy random-grasps|wuc|edge-following] [--steps N] [--sensor standard|hi-res] [--motion-cm S] "
+    "[--seed S] "
     "[--pose random|x,y,z,rx,ry,rz] --out FILE [--force]";
 
 std::string joined_command_line(const std::vector<std::string>& args) {
@@ -82,7 +83,7 @@ Result<recording::RecordOptions> options_from(const ParsedArgs& a, const std::ve
   o.preset = *preset;
   if (auto s = a.get("strategy")) {
     if (!recording::parse_strategy(*s, o.strategy))
-      return Error{"--strategy: expected random-grasps or wuc, got \"" + *s + "\""};
+      return Error{"--strategy: expected random-grasps, wuc or edge-following, got \"" + *s + "\""};
   }
   if (auto s = a.get("steps")) {
     auto v = parse_integer(*s, "steps");
@@ -149,8 +150,13 @@ int run_record(const std::vector<std::string>& args) {
               static_cast<unsigned long long>(options->seed), options->out_path.c_str());
   auto summary = recording::record_session(*options, [&](const recording::StepReport& r) {
     if (quiet) return;
-    std::printf("step %3d/%d  %-7s %5d contact sensels %6d free-space samples  %s\n", r.step + 1, r.steps,
-                r.valid ? "valid" : "INVALID", r.contact_points, r.free_points, r.action.c_str());
+    if (options->strategy == recording::Strategy::edge_following) {
+      std::printf("step %3d/%d  %-7s %5d contact sensels %3d cumulative edges  %s\n", r.step + 1, r.steps,
+                  r.valid ? "valid" : "INVALID", r.contact_points, r.cumulative_edges, r.action.c_str());
+    } else {
+      std::printf("step %3d/%d  %-7s %5d contact sensels %6d free-space samples  %s\n", r.step + 1, r.steps,
+                  r.valid ? "valid" : "INVALID", r.contact_points, r.free_points, r.action.c_str());
+    }
     std::fflush(stdout);
   });
   if (!summary) {

@@ -2,7 +2,7 @@
 # targets carry VTK/Qt in their INTERFACE_LINK_LIBRARIES although the libraries do not need them, so
 # link the library files themselves and add PCL's own include directory as SYSTEM (-Werror must not
 # fire on PCL headers; Eigen, Boost and FLANN come from system directories already).
-haptoscope_module(features DEPS haptoscope_geometry)
+haptoscope_module(features DEPS haptoscope_sensor haptoscope_geometry)
 set(pcl_dirs ${PCL_INCLUDE_DIRS})
 list(FILTER pcl_dirs INCLUDE REGEX "pcl")
 target_include_directories(haptoscope_features SYSTEM PRIVATE ${pcl_dirs})
