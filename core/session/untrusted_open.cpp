@@ -107,7 +107,7 @@ Result<OpenedFile> open_untrusted_writable(const std::string& path) {
   return OpenedFile{std::move(db), *version};
 }
 
-Result<OpenedFile> open_untrusted(const std::string& path) {
+Result<OpenedFile> open_untrusted(const std::string& path, bool live) {
   // A crashed or live writer leaves -wal (or, during creation, -journal): its committed steps are
   // only in that log, so the file is opened read-write (never created) for SQLite to use the log,
   // with query_only set and no checkpoint on close. Otherwise the file is opened immutable.
@@ -117,7 +117,7 @@ Result<OpenedFile> open_untrusted(const std::string& path) {
 
   sqlite3* raw = nullptr;
   int rc = SQLITE_OK;
-  if (has_sidecar) {
+  if (has_sidecar || live) {
     rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOFOLLOW, nullptr);
     if (rc != SQLITE_OK) {  // e.g. a read-only directory: SQLite can still read a WAL with an -shm
       sqlite3_close_v2(raw);

@@ -15,7 +15,9 @@ struct OpenedFile {
   int format_version = 0;
 };
 
-[[nodiscard]] Result<OpenedFile> open_untrusted(const std::string& path);
+// live = true: never `immutable=1`, even without a -wal: for following a file another connection
+// is editing (the annotation layer's read-only view of a session being annotated).
+[[nodiscard]] Result<OpenedFile> open_untrusted(const std::string& path, bool live = false);
 
 // The same checks and defensive configuration, but read-write (never created, triggers and views
 // off, checkpoint on close) for rewriting derived data (the results table). A read-only file or
