@@ -135,7 +135,8 @@ Result<std::unique_ptr<AnnotationStore>> AnnotationStore::open(const session::Se
     }
   }
   if (impl->read_only) {
-    Result<session::detail::OpenedFile> opened = session::detail::open_untrusted(session.path);
+    // Not immutable: another process may be editing it (reload() then sees its committed edits).
+    Result<session::detail::OpenedFile> opened = session::detail::open_untrusted(session.path, true);
     if (!opened) return opened.error();
     impl->db = std::move(opened->db);
     impl->format_version = opened->format_version;
