@@ -33,6 +33,8 @@ constexpr ParamDescriptor kTable[] = {
    "normal estimation radius"},
   {"feature_radius", &P::feature_radius, "m", 0.0, 0.1, true, "§4.1",
    "FPFH support radius"},
+  {"tactile_image_features", &P::tactile_image_features, "bool", 0.0, 1.0, false, "Eq 9.1",
+   "input features from each Tactile Image's own points, fused by the running mean (§9.1), not from PC_cum"},
   {"triplet_min_dist", &P::triplet_min_dist, "m", 0.0, 1.0, false, "§4.3",
    "triplet points are pairwise farther apart than this"},
   {"triplet_dist_tol", &P::triplet_dist_tol, "m", 0.0, 0.1, true, "§4.3",

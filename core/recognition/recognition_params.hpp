@@ -22,8 +22,9 @@ struct RecognitionParams {
   double s_objmax = 0.20;     // m: Eq 3.4 maximum object length; box B grows by 2 s_objmax
   double res_free = 0.04;     // m: Eq 3.4 free-space cloud resolution (one point per cube)
   // §3 Features
-  double normal_radius = 0.007;   // m: normal estimation radius (§6.1.3, 12x6 sensors)
-  double feature_radius = 0.010;  // m: FPFH radius (§6.1.3, 12x6 sensors)
+  double normal_radius = 0.007;         // m: normal estimation radius (§6.1.3, 12x6 sensors)
+  double feature_radius = 0.010;        // m: FPFH radius (§6.1.3, 12x6 sensors)
+  bool tactile_image_features = false;  // §9.1: input FPFH per Tactile Image fused by Eq 9.1, not PC_cum's
   // §4 Batch RANSAC
   double triplet_min_dist = 0.02;       // m: triplet points pairwise farther than this (not in the thesis)
   double triplet_dist_tol = 0.005;      // m: candidate pairwise distances match the input's within this
