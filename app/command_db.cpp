@@ -67,8 +67,10 @@ class ProgressPrinter {
       std::printf("[%zu/%zu] %-24s %s", finished_, total_, r.name.c_str(), database::to_string(r.status));
       if (r.status != ObjectStatus::failed)
         std::printf(
-            "  %zu fine, %zu coarse points, coverage %.1f %%, reachable %.1f %%, of reachable %.1f %%",
-            r.fine, r.coarse, 100.0 * r.coverage, 100.0 * r.reachable, 100.0 * r.coverage_of_reachable);
+            "  %zu fine, %zu coarse points, coverage %.1f %% of the reachable surface (raw %.1f %%, "
+            "reachable "
+            "%.1f %%)",
+            r.fine, r.coarse, 100.0 * r.coverage_of_reachable, 100.0 * r.coverage, 100.0 * r.reachable);
       else
         std::printf("  %s", r.error.c_str());
       std::printf("\n");
@@ -100,9 +102,19 @@ class ProgressPrinter {
   std::map<std::size_t, std::pair<std::string, std::string>> active_;
 };
 
+// What the three coverage columns mean (docs/database.md, "Coverage").
+void print_coverage_legend(double coverage_target) {
+  std::printf(
+      "coverage: share of the reachable surface within 2 mm of a scanned point (target %.0f %%); raw cov.: "
+      "the "
+      "same over the whole mesh, hidden surface included; reachable: share of the mesh area visible from "
+      "outside\n",
+      100.0 * coverage_target);
+}
+
 void print_summary(const database::BuildSummary& s, double coverage_target) {
   std::printf("\n%-24s %9s %8s %9s %9s %9s %9s %8s  %s\n", "object", "fine", "coarse", "features", "coverage",
-              "reachable", "of reach.", "time s", "status");
+              "raw cov.", "reachable", "time s", "status");
   for (const ObjectReport& r : s.objects) {
     if (r.status == ObjectStatus::failed) {
       std::printf("%-24s %9s %8s %9s %9s %9s %9s %8.2f  FAILED %s\n", r.name.c_str(), "-", "-", "-", "-", "-",
@@ -111,10 +123,10 @@ void print_summary(const database::BuildSummary& s, double coverage_target) {
     }
     const bool low = r.coverage_of_reachable < coverage_target;
     std::printf("%-24s %9zu %8zu %9zu %8.1f%% %8.1f%% %8.1f%% %8.2f  %s%s\n", r.name.c_str(), r.fine,
-                r.coarse, r.features, 100.0 * r.coverage, 100.0 * r.reachable,
-                100.0 * r.coverage_of_reachable, r.seconds, database::to_string(r.status),
-                low ? " (below target)" : "");
+                r.coarse, r.features, 100.0 * r.coverage_of_reachable, 100.0 * r.coverage,
+                100.0 * r.reachable, r.seconds, database::to_string(r.status), low ? " (below target)" : "");
   }
+  print_coverage_legend(coverage_target);
   const database::StageTimes& t = s.times;
   std::printf("\n%zu built, %zu unchanged, %zu failed, %zu dropped in %.1f s -> %s\n", s.built, s.unchanged,
               s.failed, s.dropped, s.seconds, s.path.c_str());
@@ -272,7 +284,7 @@ int run_info(const std::vector<std::string>& args) {
   std::printf("content hash  %s\nparams hash   %s\nparameters    %s\n\n", info->content_hash.c_str(),
               info->params_hash.c_str(), info->params_json.c_str());
   std::printf("%-24s %-28s %-20s %8s %7s %8s %9s %9s %9s\n", "object", "source", "extent (cm)", "fine",
-              "coarse", "features", "coverage", "reachable", "of reach.");
+              "coarse", "features", "coverage", "raw cov.", "reachable");
   std::size_t fine = 0, features = 0;
   for (const database::ObjectInfo& o : info->objects) {
     char extent[64];
@@ -280,11 +292,12 @@ int run_info(const std::vector<std::string>& args) {
                   100 * o.extent.z());
     std::string source = o.source.size() > 28 ? o.source.substr(0, 25) + "..." : o.source;
     std::printf("%-24s %-28s %-20s %8zu %7zu %8zu %8.1f%% %8.1f%% %8.1f%%\n", o.name.c_str(), source.c_str(),
-                extent, o.fine_count, o.coarse_count, o.feature_count, 100.0 * o.coverage,
-                100.0 * o.reachable, 100.0 * o.coverage_of_reachable);
+                extent, o.fine_count, o.coarse_count, o.feature_count, 100.0 * o.coverage_of_reachable,
+                100.0 * o.coverage, 100.0 * o.reachable);
     fine += o.fine_count;
     features += o.feature_count;
   }
+  print_coverage_legend(info->params.coverage_target);
   std::printf("\n%zu objects, %zu fine points, %zu features\n", info->objects.size(), fine, features);
   return 0;
 }

@@ -134,16 +134,29 @@ int main(int argc, char** argv) {
   std::printf(
       "speed-up 2 jobs vs 1 job: %.2fx wall; CPU %.1f s (2 jobs) vs %.1f s (1 job); same content hash: %s\n",
       s1->seconds / s2->seconds, cpu2, cpu1, s1->content_hash == s2->content_hash ? "yes" : "NO");
-  double min_cov = 1.0, sum_cov = 0.0;
-  std::size_t below = 0;
+  // Headline: coverage of the reachable surface (the target's figure); raw: over the whole mesh.
+  double min_reach = 1.0, sum_reach = 0.0, min_raw = 1.0, sum_raw = 0.0;
+  std::size_t below = 0, raw_below = 0;
   for (const auto& r : s2->objects) {
-    min_cov = std::min(min_cov, r.coverage);
-    sum_cov += r.coverage;
-    below += r.coverage < params.coverage_target ? 1 : 0;
+    min_reach = std::min(min_reach, r.coverage_of_reachable);
+    sum_reach += r.coverage_of_reachable;
+    min_raw = std::min(min_raw, r.coverage);
+    sum_raw += r.coverage;
+    below += r.coverage_of_reachable < params.coverage_target ? 1 : 0;
+    raw_below += r.coverage < params.coverage_target ? 1 : 0;
   }
-  std::printf("coverage: mean %.1f %%, min %.1f %%, %zu of %zu objects below %.0f %%\n",
-              100.0 * sum_cov / static_cast<double>(s2->objects.size()), 100.0 * min_cov, below,
-              s2->objects.size(), 100.0 * params.coverage_target);
+  const auto n_objects = static_cast<double>(s2->objects.size());
+  std::printf(
+      "coverage of the reachable surface: mean %.1f %%, min %.1f %%, %zu of %zu objects below %.0f %%\n",
+      100.0 * sum_reach / n_objects, 100.0 * min_reach, below, s2->objects.size(),
+      100.0 * params.coverage_target);
+  std::printf("raw coverage (whole mesh): mean %.1f %%, min %.1f %%, %zu of %zu objects below %.0f %%\n",
+              100.0 * sum_raw / n_objects, 100.0 * min_raw, raw_below, s2->objects.size(),
+              100.0 * params.coverage_target);
+  for (const auto& r : s2->objects)
+    if (r.coverage_of_reachable < params.coverage_target)
+      std::printf("  below: %s %.1f %% of reachable (raw %.1f %%, reachable %.1f %%)\n", r.name.c_str(),
+                  100.0 * r.coverage_of_reachable, 100.0 * r.coverage, 100.0 * r.reachable);
   std::printf("build: peak RSS %.0f MB (budget <= 1024 MB); file %.1f MB\n", peak_rss_mb(),
               static_cast<double>(fs::file_size(db2)) / 1e6);
   std::fflush(stdout);

@@ -6,7 +6,9 @@
 
 #include "core/common/rng.hpp"
 #include "core/database/range_scanner.hpp"
+#include "core/database/scan_merge.hpp"
 #include "core/exploration/widest_unexplored_cone.hpp"
+#include "core/geometry/kd_tree.hpp"
 #include "core/geometry/voxel_grid.hpp"
 
 namespace haptoscope::database {
@@ -53,6 +55,17 @@ std::optional<Eigen::Vector3d> sight_line_direction(const sim::RayCaster& caster
 
 }  // namespace
 
+FinalCoverageCheck merged_coverage_check(const geometry::Cloud& samples, double fine_leaf, double distance,
+                                         double target) {
+  FinalCoverageCheck check;
+  check.target = target;
+  check.covered = [&samples, fine_leaf, distance](const AutonomousScan& scan) {
+    const MergedCloud fine = voxel_merge(scan.points, scan.viewpoints, fine_leaf);
+    return covered_samples(samples, geometry::KdTree(fine.points), distance);
+  };
+  return check;
+}
+
 ScanSphere scan_sphere(const sim::Mesh& mesh, const ScanParams& params) {
   const sim::Aabb box = sim::bounding_box(mesh);
   const double radius = 0.5 * (box.hi - box.lo).norm() * params.fov_margin;
@@ -61,7 +74,8 @@ ScanSphere scan_sphere(const sim::Mesh& mesh, const ScanParams& params) {
 }
 
 AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams& params,
-                                 CoverageTracker& tracker, std::uint64_t seed, const Reachability* reach) {
+                                 CoverageTracker& tracker, std::uint64_t seed, const Reachability* reach,
+                                 const FinalCoverageCheck* check) {
   AutonomousScan out;
   const sim::Aabb box = sim::bounding_box(caster.mesh());
   const ScanSphere sphere = scan_sphere(caster.mesh(), params);
@@ -71,6 +85,7 @@ AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams&
 
   geometry::Cloud wuc_cloud;  // cumulative cloud at the coarse WUC leaf
   std::vector<double> history;
+  int last_check = 0;  // history index of the last final check
   for (int it = 0; it < params.max_iterations; ++it) {
     Rng rng(derive_seed(seed, kPurposeDirection, static_cast<std::uint64_t>(it)));
     ScanIteration step;
@@ -133,8 +148,12 @@ AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams&
           ScannerView candidate = view_from(*aimed);
           if (params.aimed_patch_radius > 0.0) {
             candidate.target = *sample;
-            candidate.half_fov = std::min(half_fov, covering_half_fov(params.aimed_patch_radius,
-                                                                      (candidate.position - *sample).norm()));
+            // The later half of the aimed candidates look at a smaller patch (denser rays).
+            const double patch = 2 * c > params.escape_candidates && params.aimed_fine_patch_radius > 0.0
+                                     ? params.aimed_fine_patch_radius
+                                     : params.aimed_patch_radius;
+            candidate.half_fov =
+                std::min(half_fov, covering_half_fov(patch, (candidate.position - *sample).norm()));
           }
           consider(*aimed, candidate);
         } else {
@@ -154,14 +173,27 @@ AutonomousScan scan_autonomously(const sim::RayCaster& caster, const ScanParams&
     }
     out.iterations.push_back(step);
     history.push_back(reach != nullptr ? tracker.eligible_share() : step.coverage);
-    // Stop when the last `patience` scans together added less than min_gain of the surface.
+    // Stop when the last `patience` scans (since the last final check) together added less than
+    // min_gain of the surface, or when all of it is covered; with a final check, only when that
+    // confirms the target.
     const int n = static_cast<int>(history.size());
-    if (n >= params.min_iterations && n > params.patience &&
-        history[static_cast<std::size_t>(n - 1)] -
-                history[static_cast<std::size_t>(n - 1 - params.patience)] <
-            params.min_gain)
-      break;
-    if (history.back() >= 1.0 && n >= params.min_iterations) break;
+    const bool low_gain = n >= params.min_iterations && n - last_check > params.patience &&
+                          history[static_cast<std::size_t>(n - 1)] -
+                                  history[static_cast<std::size_t>(n - 1 - params.patience)] <
+                              params.min_gain;
+    const bool all_covered = history.back() >= 1.0 && n >= params.min_iterations;
+    const bool has_check = check != nullptr && check->covered;
+    // The tracker has just reached the target: see whether the final test agrees, and if not, aim
+    // at what it misses from now on.
+    const bool reached = has_check && n >= 2 && history.back() >= check->target &&
+                         history[static_cast<std::size_t>(n - 2)] < check->target;
+    if (!low_gain && !all_covered && !reached) continue;
+    if (!has_check) break;
+    tracker.set_covered(check->covered(out));
+    const double confirmed = reach != nullptr ? tracker.eligible_share() : tracker.share();
+    if (confirmed >= check->target && !reached) break;
+    history.back() = confirmed;  // the gains from here on count from the confirmed figure
+    last_check = n - 1;
   }
   return out;
 }

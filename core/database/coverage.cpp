@@ -99,6 +99,15 @@ void CoverageTracker::set_eligible(std::vector<std::uint8_t> eligible) {
   }
 }
 
+void CoverageTracker::set_covered(const std::vector<std::uint8_t>& covered) {
+  covered_count_ = eligible_covered_ = 0;
+  for (std::size_t k = 0; k < samples_.size(); ++k) {
+    covered_[k] = k < covered.size() && covered[k] != 0 ? 1 : 0;
+    covered_count_ += covered_[k];
+    eligible_covered_ += covered_[k] != 0 && (eligible_.empty() || eligible_[k] != 0) ? 1 : 0;
+  }
+}
+
 double CoverageTracker::gain(const geometry::Cloud& points) const {
   if (samples_.empty()) return 0.0;
   if (stamp_.size() != samples_.size()) stamp_.assign(samples_.size(), 0);

@@ -37,6 +37,9 @@ class CoverageTracker {
   // Restricts view planning to the samples marked 1 (the reachable ones; one flag per sample):
   // gain(), eligible_share() and random_uncovered() then count only those. Default: all samples.
   void set_eligible(std::vector<std::uint8_t> eligible);
+  // Replaces the covered flags (one per sample) with those of another measure, e.g. the final test on
+  // the merged cloud (covered_samples): samples that the merge leaves uncovered become targets again.
+  void set_covered(const std::vector<std::uint8_t>& covered);
   // The share of the eligible samples that `points` would add, without adding them (view planning).
   [[nodiscard]] double gain(const geometry::Cloud& points) const;
   [[nodiscard]] double share() const;           // covered samples / all samples

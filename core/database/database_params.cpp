@@ -19,6 +19,7 @@ std::string params_json(const DatabaseParams& p) {
                {"random_every", p.scan.random_every},
                {"escape_candidates", p.scan.escape_candidates},
                {"aimed_patch_radius", p.scan.aimed_patch_radius},
+               {"aimed_fine_patch_radius", p.scan.aimed_fine_patch_radius},
                {"aim_tries", p.scan.aim_tries},
                {"max_iterations", p.scan.max_iterations},
                {"min_iterations", p.scan.min_iterations},
@@ -40,6 +41,7 @@ std::string params_json(const DatabaseParams& p) {
             {"reach_coarse_viewpoints", p.reach_coarse_viewpoints},
             {"reach_local_viewpoints", p.reach_local_viewpoints},
             {"reach_tolerance", p.reach_tolerance},
+            {"reach_grow_radius", p.reach_grow_radius},
             {"seed", p.seed},
             {"max_triangles", p.max_triangles}};
   return j.dump();
@@ -58,6 +60,10 @@ bool parse_params_json(const std::string& text, DatabaseParams& out) {
     p.scan.random_every = s.at("random_every").get<int>();
     p.scan.escape_candidates = s.at("escape_candidates").get<int>();
     p.scan.aimed_patch_radius = s.at("aimed_patch_radius").get<double>();
+    // Files written before the field existed aimed every candidate at aimed_patch_radius.
+    p.scan.aimed_fine_patch_radius = s.contains("aimed_fine_patch_radius")
+                                         ? s.at("aimed_fine_patch_radius").get<double>()
+                                         : p.scan.aimed_patch_radius;
     p.scan.aim_tries = s.at("aim_tries").get<int>();
     p.scan.max_iterations = s.at("max_iterations").get<int>();
     p.scan.min_iterations = s.at("min_iterations").get<int>();
@@ -78,6 +84,9 @@ bool parse_params_json(const std::string& text, DatabaseParams& out) {
     p.reach_coarse_viewpoints = j.at("reach_coarse_viewpoints").get<int>();
     p.reach_local_viewpoints = j.at("reach_local_viewpoints").get<int>();
     p.reach_tolerance = j.at("reach_tolerance").get<double>();
+    // Files written before the field existed grew the reachable region by 2 reach_tolerance.
+    p.reach_grow_radius =
+        j.contains("reach_grow_radius") ? j.at("reach_grow_radius").get<double>() : 2.0 * p.reach_tolerance;
     p.seed = j.at("seed").get<std::uint64_t>();
     p.max_triangles = j.at("max_triangles").get<std::size_t>();
     out = p;

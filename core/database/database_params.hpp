@@ -27,6 +27,9 @@ struct ScanParams {
   // Aimed candidates look at their uncovered sample with a field of view covering this radius (m);
   // 0 = aimed candidates look at the centre with the full field of view.
   double aimed_patch_radius = 0.03;
+  // Half of the aimed candidates (the later ones) look at a patch of this radius instead: 4x denser
+  // rays, for surface seen only through slits and gaps at grazing angles (docs/database.md).
+  double aimed_fine_patch_radius = 0.01;
   // With the reachable surface known, an aimed candidate tests up to this many viewpoints for the one
   // that faces its sample most squarely (docs/database.md).
   int aim_tries = 256;
@@ -47,16 +50,19 @@ struct DatabaseParams {
   double coverage_distance = 0.002;              // m: a surface sample is covered within this of a fine point
   int coverage_samples = 50000;                  // area-weighted surface samples per object
   double coverage_target = 0.98;                 // on the reachable surface; objects below get a warning
-  // Reachable surface: a sample is reachable when the line from one of reach_viewpoints positions on
-  // the scanner sphere (or the line along its normal) first meets the surface within reach_tolerance
-  // of it, i.e. when a scanner could put a point within that distance of it. The tolerance equals
-  // coverage_distance, so reachable is the cap of the coverage figure (docs/database.md).
+  // Reachable surface: a sample is reachable when it is directly visible from one of reach_viewpoints
+  // positions on the scanner sphere (or along its normal): the line from it, beyond reach_tolerance
+  // (a numerical clearance, so that its own and adjacent triangles do not block the line), to there is
+  // clear. Surface hidden under other surface, however shallow (doubled walls, the inside of a closed
+  // thin wall, faces between touching parts), is not reachable (docs/database.md, "Coverage").
   // Two tiers (reachability.hpp): every sample tries reach_coarse_viewpoints of them; unseen samples
-  // next to a reachable one try the reach_local_viewpoints nearest to the direction that sees it.
+  // within reach_grow_radius of a reachable one try the reach_local_viewpoints nearest to the
+  // direction that sees it, then the others.
   int reach_viewpoints = 1024;
   int reach_coarse_viewpoints = 256;
   int reach_local_viewpoints = 128;
-  double reach_tolerance = 0.002;       // m
+  double reach_tolerance = 0.0001;      // m (was 2 mm: that counted surface up to 2 mm under visible surface)
+  double reach_grow_radius = 0.004;     // m (older files: 2 reach_tolerance)
   std::uint64_t seed = 1;               // mixed with the object's input hash for every stream
   std::size_t max_triangles = 2000000;  // meshes above are rejected for the database
 };

@@ -65,14 +65,16 @@ ObjectModel build_object_model(const sim::Mesh& mesh, const DatabaseParams& para
     const sim::RayCaster caster(mesh);
     const Reachability reach(caster, surface, scan_sphere(mesh, params.scan), params.reach_viewpoints,
                              params.reach_coarse_viewpoints, params.reach_local_viewpoints,
-                             params.reach_tolerance);
+                             params.reach_tolerance, params.reach_grow_radius);
     reachable = reach.mask();
     m.reachable = reach.share();
     m.times.reach = clock.lap();
     stage("scan");
     CoverageTracker tracker(samples, params.coverage_distance);
     tracker.set_eligible(reachable);
-    scan = scan_autonomously(caster, params.scan, tracker, seed, &reach);
+    const FinalCoverageCheck check =
+        merged_coverage_check(samples, params.fine_leaf, params.coverage_distance, params.coverage_target);
+    scan = scan_autonomously(caster, params.scan, tracker, seed, &reach, &check);
   }
   m.scan_iterations = static_cast<int>(scan.iterations.size());
   m.scan_hits = static_cast<int>(scan.points.size());

@@ -49,7 +49,7 @@ bool Reachability::clear_to(const sim::RayCaster& caster, std::size_t sample, st
 
 Reachability::Reachability(const sim::RayCaster& caster, const std::vector<sim::SurfaceSample>& samples,
                            const ScanSphere& sphere, int viewpoints, int coarse_viewpoints,
-                           int local_viewpoints, double tolerance)
+                           int local_viewpoints, double tolerance, double grow_radius)
     : directions_(viewpoint_directions(viewpoints)), sphere_(sphere), tolerance_(tolerance) {
   points_.reserve(samples.size());
   normals_.reserve(samples.size());
@@ -118,13 +118,17 @@ Reachability::Reachability(const sim::RayCaster& caster, const std::vector<sim::
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::size_t j = queue[head];
     std::optional<std::size_t> centre_view;
-    for (const geometry::Neighbour& n : tree.within_radius(points_[j], 2.0 * tolerance_)) {
+    for (const geometry::Neighbour& n : tree.within_radius(points_[j], grow_radius)) {
       const auto k = static_cast<std::size_t>(n.index);
       if (reachable_[k] != 0 || tested[k] != 0) continue;
       // Along the surface, not across a wall: the step from j to k lies within ~45 degrees of j's
-      // tangent plane (the other side of a thin wall or a nearby inner shell is right behind j).
+      // tangent plane and at most grow_radius / 8 (0.5 mm) off it. The other side of a thin wall or a
+      // doubled wall (an inner shell 1-2 mm under the visible one) lies right behind j: testing those
+      // samples against every viewpoint would only confirm that they are hidden. Surface curving
+      // away is still followed in short steps (a 2 mm step on a 5 mm radius leaves the plane by 0.4 mm).
       const Eigen::Vector3d step = points_[k] - points_[j];
-      if (std::abs(normals_[j].dot(step)) > 0.7 * step.norm()) continue;
+      const double off_plane = std::abs(normals_[j].dot(step));
+      if (off_plane > 0.7 * step.norm() || off_plane > grow_radius / 8.0) continue;
       tested[k] = 1;
       // The viewpoints around the one that sees j first (neighbours see out in similar directions),
       // then all the others.

@@ -1,7 +1,8 @@
 #pragma once
 // Reachable surface: the share of the mesh surface that a scanner outside the object can see at all.
 // A surface sample is reachable when the segment from it to at least one of a dense, fixed set of
-// viewpoints on the scanner sphere is free of other surface (beyond a small tolerance at the sample).
+// viewpoints on the scanner sphere is free of other surface (beyond a small numerical clearance at the
+// sample): the sample is directly visible from there.
 // Inner shells, faces between touching parts and closed interiors are not: no scanner (and no tactile
 // sensor) can reach them, so the coverage target is checked on the reachable surface
 // (docs/database.md, "Coverage").
@@ -29,19 +30,19 @@ struct ScanSphere {
 class Reachability {
  public:
   Reachability() = default;
-  // A sample is reachable when the line from a viewpoint to it first meets the surface within
-  // `tolerance` of it (the segment from the sample, beyond `tolerance`, to the viewpoint is clear).
+  // A sample is reachable when the segment from it, beyond `tolerance` (a numerical clearance, so
+  // that the sample's own and adjacent triangles do not block it), to a viewpoint is clear.
   // Tested in two tiers, each stopping at the first clear line: every sample tries the lines along
   // +-normal (a scanner far out on that line) and the first `coarse_viewpoints` directions (scanner at
   // centre + u * distance; every prefix of the sequence is spread over the sphere); a sample that none
-  // of them sees is tried again when it lies within 2 tolerance of a reachable sample j, against the
+  // of them sees is tried again when it lies within `grow_radius` of a reachable sample j, against the
   // `local_viewpoints` of all `viewpoints` directions nearest to the direction that sees j. This grows
   // the reachable region from the outside inwards (the insides of cups, necks and slits are reached
   // through their rims, and neighbours see out in similar directions); samples of closed inner shells
   // are settled by the first tier.
   Reachability(const sim::RayCaster& caster, const std::vector<sim::SurfaceSample>& samples,
                const ScanSphere& sphere, int viewpoints, int coarse_viewpoints, int local_viewpoints,
-               double tolerance);
+               double tolerance, double grow_radius);
 
   [[nodiscard]] std::size_t size() const { return reachable_.size(); }
   [[nodiscard]] bool reachable(std::size_t sample) const { return reachable_[sample] != 0; }

@@ -92,7 +92,7 @@ double reachable_share(const sim::Mesh& mesh, const DatabaseParams& p) {
   const sim::RayCaster caster(mesh);
   const Reachability reach(caster, coverage_surface_samples(mesh, p.coverage_samples, 11),
                            scan_sphere(mesh, p.scan), p.reach_viewpoints, p.reach_coarse_viewpoints,
-                           p.reach_local_viewpoints, p.reach_tolerance);
+                           p.reach_local_viewpoints, p.reach_tolerance, p.reach_grow_radius);
   return reach.share();
 }
 

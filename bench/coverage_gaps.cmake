@@ -1,0 +1,1 @@
+haptoscope_bench(coverage_gaps DEPS haptoscope_database)
