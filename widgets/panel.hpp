@@ -37,5 +37,6 @@ struct PanelInfo {
 void draw_scene_panel(PanelContext& ctx);
 nlohmann::json save_scene_settings(PanelContext& ctx);
 void load_scene_settings(PanelContext& ctx, const nlohmann::json& settings);
+void draw_annotation_panel(PanelContext& ctx);  // issue 7: annotation_panel.cpp, annotation_*.cpp
 
 }  // namespace haptoscope::widgets
