@@ -5,21 +5,40 @@
 #include <mutex>
 #include <thread>
 
+#include "core/annotation/annotated_session.hpp"
+#include "core/annotation/annotation_store.hpp"
 #include "core/engine/engine.hpp"
 
 namespace haptoscope::eval {
 namespace {
 
+// The session as recognition sees it (annotations applied) and the annotations' results hash.
+struct AnnotatedSession {
+  session::Session session;
+  std::string annotation_hash;
+};
+
+Result<AnnotatedSession> read_annotated(const std::string& path) {
+  auto recorded = session::read_session(path);
+  if (!recorded) return recorded.error();
+  auto annotations = annotation::read_annotations(*recorded);
+  if (!annotations) return annotations.error();
+  return AnnotatedSession{annotation::annotated_session(*recorded, *annotations),
+                          annotation::results_hash(*recorded, *annotations)};
+}
+
 Result<SessionOutcome> run_one(const std::string& path, const database::Database& db,
                                recognition::Method method, const recognition::RecognitionParams& params) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto session = session::read_session(path);
-  if (!session) return session.error();
+  auto annotated = read_annotated(path);
+  if (!annotated) return annotated.error();
+  const session::Session* session = &annotated->session;
   if (!session->has_ground_truth)
     return make_error(path, "", "the session has no ground truth (eval needs the true object and pose)");
   engine::Engine eng;
   engine::RunOptions options;
   options.maps = false;  // metrics only
+  options.annotation_hash = annotated->annotation_hash;
   if (Status s = eng.start(*session, db, method, params, std::nullopt, options); !s) return s.error();
   const engine::RunSummary summary = eng.wait();
   if (summary.state != engine::RunState::finished)
@@ -46,22 +65,23 @@ Result<SessionOutcome> run_one(const std::string& path, const database::Database
 
 }  // namespace
 
-Result<std::vector<session::SessionSummary>> check_sessions(const std::vector<std::string>& paths,
-                                                            const database::Database& db) {
+Result<std::vector<CheckedSession>> check_sessions(const std::vector<std::string>& paths,
+                                                   const database::Database& db) {
   if (paths.empty()) return Error{"eval: give at least one SESSION file"};
-  std::vector<session::SessionSummary> out;
+  std::vector<CheckedSession> out;
   std::string unreadable, no_truth, unknown;
   for (const std::string& p : paths) {
-    auto s = session::read_session_summary(p);
-    if (!s) {
-      unreadable += "\n  " + s.error().message;
+    auto a = read_annotated(p);
+    if (!a) {
+      unreadable += "\n  " + a.error().message;
       continue;
     }
-    if (!s->has_ground_truth || s->gt_object.empty())
+    const session::Session& s = a->session;
+    if (!s.has_ground_truth || s.ground_truth.object.empty())
       no_truth += "\n  " + p;
-    else if (!db.find(s->gt_object))
-      unknown += "\n  " + p + " (object \"" + s->gt_object + "\")";
-    out.push_back(*s);
+    else if (!db.find(s.ground_truth.object))
+      unknown += "\n  " + p + " (object \"" + s.ground_truth.object + "\")";
+    out.push_back({p, s.metadata, s.ground_truth.object, s.steps.size()});
   }
   std::string message;
   if (!unreadable.empty()) message += "sessions that cannot be read:" + unreadable;
@@ -75,11 +95,11 @@ Result<std::vector<session::SessionSummary>> check_sessions(const std::vector<st
   return out;
 }
 
-Result<recognition::Method> resolve_method(const std::vector<session::SessionSummary>& sessions,
+Result<recognition::Method> resolve_method(const std::vector<CheckedSession>& sessions,
                                            std::optional<recognition::Method> requested) {
   if (requested) return *requested;
   std::optional<recognition::Method> method;
-  for (const session::SessionSummary& s : sessions) {
+  for (const CheckedSession& s : sessions) {
     const recognition::Method m = engine::default_method(s.metadata);
     if (method && *method != m)
       return Error{"eval: the sessions mix static and movable recordings (" + s.path + " is " +

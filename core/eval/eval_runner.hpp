@@ -3,6 +3,8 @@
 // ground truth whose object is in the database; every offender named), then runs them with `jobs`
 // workers, one engine each, all sharing the one loaded database read-only. Each run's results are
 // stored in its session (or served from the session's results cache, as `haptoscope run` does).
+// Like `run`, the sessions are seen through their annotations (docs/annotations.md: invalid steps,
+// masks, annotated ground truth; the annotation hash is part of the results cache key).
 //
 // Sharing the database: Database is immutable after load_database (plain vectors, k-d trees and the
 // feature index without mutable state; FeatureIndex::nearest keeps its scratch thread_local), and the
@@ -22,14 +24,22 @@
 
 namespace haptoscope::eval {
 
-// Every path readable as a session with ground truth naming an object of `db`; the error lists all
-// offenders (missing / unreadable files, sessions without ground truth, objects not in the database).
-[[nodiscard]] Result<std::vector<session::SessionSummary>> check_sessions(
-    const std::vector<std::string>& paths, const database::Database& db);
+struct CheckedSession {
+  std::string path;
+  session::SessionMetadata metadata;
+  std::string object;  // ground-truth object (annotated or recorded)
+  std::size_t steps = 0;
+};
+
+// Every path readable as a session whose (annotated) ground truth names an object of `db`; the error
+// lists all offenders (missing / unreadable files, sessions without ground truth, objects not in the
+// database).
+[[nodiscard]] Result<std::vector<CheckedSession>> check_sessions(const std::vector<std::string>& paths,
+                                                                 const database::Database& db);
 
 // The method: `requested`, else the sessions' default (bricpsf; bricpsf-movable for movable
 // sessions). Sessions with different defaults need an explicit method (error).
-[[nodiscard]] Result<recognition::Method> resolve_method(const std::vector<session::SessionSummary>& sessions,
+[[nodiscard]] Result<recognition::Method> resolve_method(const std::vector<CheckedSession>& sessions,
                                                          std::optional<recognition::Method> requested);
 
 struct SessionOutcome {
