@@ -239,7 +239,8 @@ int study(const std::vector<std::string>& args) {
 int run_features(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "study") return study({args.begin() + 1, args.end()});
   if (!args.empty() && args[0] == "edges") return features_edges({args.begin() + 1, args.end()});
-  std::fprintf(stderr, "usage: haptoscope features study|edges [--help]\n");
+  if (!args.empty() && args[0] == "rank") return features_rank({args.begin() + 1, args.end()});
+  std::fprintf(stderr, "usage: haptoscope features study|edges|rank [--help]\n");
   return 2;
 }
 
