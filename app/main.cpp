@@ -27,6 +27,8 @@ constexpr const char* kUsage =
     "  render           render a viewer panel of a session step headlessly to PNG\n"
     "  figure           re-render a figure from its recipe JSON\n"
     "  features study   thesis §4.1 descriptor comparison: heat maps of FPFH, PFH, SHOT, Spin Images\n"
+    "  features edges   Canny + Sobel edges of a session's Tactile Images (PNG figures, cumulative edges)\n"
+    "  features rank    thesis §9.1.3: mean rank of the true DB point, PC_cum vs Tactile-Image features\n"
     "  --version        print the version\n";
 
 }  // namespace
