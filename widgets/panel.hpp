@@ -38,5 +38,8 @@ void draw_scene_panel(PanelContext& ctx);
 nlohmann::json save_scene_settings(PanelContext& ctx);
 void load_scene_settings(PanelContext& ctx, const nlohmann::json& settings);
 void draw_annotation_panel(PanelContext& ctx);  // issue 7: annotation_panel.cpp, annotation_*.cpp
+void draw_ab_compare_panel(PanelContext& ctx);   // issue 7: ab_compare_panel.cpp
+nlohmann::json save_ab_compare_settings(PanelContext& ctx);
+void load_ab_compare_settings(PanelContext& ctx, const nlohmann::json& settings);
 
 }  // namespace haptoscope::widgets

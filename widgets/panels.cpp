@@ -14,6 +14,8 @@ const std::array kPanels = {
               save_scene_settings,
               load_scene_settings},
     PanelInfo{"annotations", "Annotations", {0.72f, 0.0f, 0.28f, 1.0f}, draw_annotation_panel},
+    PanelInfo{"ab_compare", "A/B comparison", {0.0f, 0.5f, 0.72f, 0.5f}, draw_ab_compare_panel,
+              save_ab_compare_settings, load_ab_compare_settings},
 };
 }  // namespace
 
