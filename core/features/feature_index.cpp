@@ -61,23 +61,16 @@ std::size_t FeatureIndex::size() const { return impl_ ? impl_->refs.size() : 0; 
 
 const FeatureRef& FeatureIndex::ref(std::size_t i) const { return impl_->refs.at(i); }
 
-std::vector<FeatureMatch> FeatureIndex::nearest(const Fpfh& query, int w) const {
-  const std::size_t n = size();
-  if (w <= 0 || n == 0) return {};
-  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(w), n);
+namespace {
 
-  // Squared distances to everything (per-thread scratch: the index itself stays immutable).
-  thread_local std::vector<float> dist;
-  thread_local std::vector<std::uint32_t> order;
-  dist.resize(impl_->n_blocks * kBlock);
-  for (std::size_t b = 0; b < impl_->n_blocks; ++b) {
-    block_distances(impl_->blocks.data() + b * kBlock * kFpfhSize, query, dist.data() + b * kBlock);
-  }
-
-  // Selection: the k-th smallest distance t (nth_element on a copy of the floats), then every index
-  // with distance < t plus those == t in index order up to k; sort them by (distance, index).
+// The k nearest of the squared distances dist[0, n) to matches, sorted by (distance, index): the k-th
+// smallest distance t (nth_element on a copy), then every index with distance < t plus those == t in
+// index order up to k.
+std::vector<FeatureMatch> select_nearest(const float* dist, std::size_t n, std::size_t k,
+                                         const std::vector<FeatureRef>& refs) {
   thread_local std::vector<float> scratch;
-  scratch.assign(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(n));
+  thread_local std::vector<std::uint32_t> order;
+  scratch.assign(dist, dist + n);
   std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k - 1), scratch.end());
   const float t = scratch[k - 1];
   order.clear();
@@ -87,12 +80,38 @@ std::vector<FeatureMatch> FeatureIndex::nearest(const Fpfh& query, int w) const 
   for (std::size_t i = 0; i < n && order.size() < k; ++i) {
     if (dist[i] == t) order.push_back(static_cast<std::uint32_t>(i));
   }
-  const float* dd = dist.data();
-  std::sort(order.begin(), order.end(),
-            [dd](std::uint32_t a, std::uint32_t b) { return dd[a] < dd[b] || (dd[a] == dd[b] && a < b); });
-
+  std::sort(order.begin(), order.end(), [dist](std::uint32_t a, std::uint32_t b) {
+    return dist[a] < dist[b] || (dist[a] == dist[b] && a < b);
+  });
   std::vector<FeatureMatch> out(k);
-  for (std::size_t i = 0; i < k; ++i) out[i] = {impl_->refs[order[i]], std::sqrt(dist[order[i]])};
+  for (std::size_t i = 0; i < k; ++i) out[i] = {refs[order[i]], std::sqrt(dist[order[i]])};
+  return out;
+}
+
+}  // namespace
+
+std::vector<FeatureMatch> FeatureIndex::nearest(const Fpfh& query, int w) const {
+  auto all = nearest(std::span<const Fpfh>(&query, 1), w);
+  return all.empty() ? std::vector<FeatureMatch>{} : std::move(all.front());
+}
+
+std::vector<std::vector<FeatureMatch>> FeatureIndex::nearest(std::span<const Fpfh> queries, int w) const {
+  const std::size_t n = size();
+  std::vector<std::vector<FeatureMatch>> out(queries.size());
+  if (w <= 0 || n == 0 || queries.empty()) return out;
+  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(w), n);
+
+  // Squared distances of every query to everything (per-thread scratch: the index stays immutable).
+  const std::size_t stride = impl_->n_blocks * kBlock;
+  thread_local std::vector<float> dist;
+  dist.resize(stride * queries.size());
+  for (std::size_t b = 0; b < impl_->n_blocks; ++b) {
+    const float* block = impl_->blocks.data() + b * kBlock * kFpfhSize;
+    for (std::size_t q = 0; q < queries.size(); ++q)
+      block_distances(block, queries[q], dist.data() + q * stride + b * kBlock);
+  }
+  for (std::size_t q = 0; q < queries.size(); ++q)
+    out[q] = select_nearest(dist.data() + q * stride, n, k, impl_->refs);
   return out;
 }
 

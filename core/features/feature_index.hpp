@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "core/features/fpfh.hpp"
@@ -38,6 +39,9 @@ class FeatureIndex {
   // The min(w, size()) nearest features, sorted by (distance, construction order): exact search,
   // ties broken deterministically. Empty for w <= 0. Thread-safe (const, no shared scratch).
   [[nodiscard]] std::vector<FeatureMatch> nearest(const Fpfh& query, int w) const;
+  // nearest(queries[i], w) for every query, from one pass over the index (each block of features is
+  // read once for all queries: a Batch RANSAC triplet's three features cost one scan). Identical results.
+  [[nodiscard]] std::vector<std::vector<FeatureMatch>> nearest(std::span<const Fpfh> queries, int w) const;
 
  private:
   struct Impl;

@@ -3,13 +3,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <mutex>
 #include <optional>
+#include <queue>
 #include <thread>
 
 #include "core/common/rng.hpp"
 #include "core/recognition/arun.hpp"
 #include "core/recognition/evaluation.hpp"
+#include "core/recognition/hypothesis_ops.hpp"
 #include "core/recognition/triplet_sampling.hpp"
 
 namespace haptoscope::recognition {
@@ -30,14 +34,50 @@ struct TripletJob {
 
 struct ThreadTimes {
   double pruning = 0.0, registration = 0.0, evaluation = 0.0;
-  int registrations = 0, failed = 0, processed = 0;
+  int registrations = 0, failed = 0, processed = 0, stopped = 0;
+};
+
+// The `keep` best log weights a worker thread has evaluated so far: a hypothesis below the worst of
+// them is below `keep` others, so it cannot be among the `keep` best of the whole run.
+class KeepBound {
+ public:
+  explicit KeepBound(int keep) : keep_(static_cast<std::size_t>(std::max(0, keep))) {}
+  [[nodiscard]] double bound() const {
+    return keep_ > 0 && best_.size() == keep_ ? best_.top() : -std::numeric_limits<double>::infinity();
+  }
+  void add(double log_weight) {
+    if (keep_ == 0) return;
+    best_.push(log_weight);
+    if (best_.size() > keep_) best_.pop();
+  }
+
+ private:
+  std::size_t keep_;
+  std::priority_queue<double, std::vector<double>, std::greater<>> best_;  // min-heap
+};
+
+// A cheap necessary condition for |sqrt(sq) - d| <= tol on the squared distance (no square root):
+// sq within [(d - tol)^2, (d + tol)^2] widened by a relative 1e-9, far beyond the rounding of either
+// side, so every candidate the exact test accepts passes it (the exact test still decides).
+class DistanceBand {
+ public:
+  DistanceBand(double d, double tol) {
+    const double lo = std::max(0.0, d - tol), hi = d + tol;
+    lo_sq_ = lo * lo * (1.0 - 1e-9);
+    hi_sq_ = hi * hi * (1.0 + 1e-9);
+  }
+  [[nodiscard]] bool may_match(double sq) const { return sq >= lo_sq_ && sq <= hi_sq_; }
+
+ private:
+  double lo_sq_ = 0.0, hi_sq_ = 0.0;
 };
 
 // Steps 2-4 for one triplet: pruning, R registrations, their evaluation. Appends to `out`.
 void run_triplet(int index, const TripletJob& job, const BatchRansacInput& input,
                  const database::Database& db, const RecognitionParams& params,
-                 const EvaluationParams& eval_params, std::uint64_t seed, std::vector<Hypothesis>& out,
-                 ThreadTimes& times) {
+                 const EvaluationParams& eval_params, const EvaluationClouds& clouds,
+                 const HypothesisOps& ops, std::uint64_t seed, std::vector<Hypothesis>& out,
+                 ThreadTimes& times, KeepBound& keep) {
   const int num_objects = static_cast<int>(db.objects.size());
   const int R = params.registrations_per_triplet;
 
@@ -45,8 +85,11 @@ void run_triplet(int index, const TripletJob& job, const BatchRansacInput& input
   auto t0 = Clock::now();
   std::array<std::vector<features::FeatureMatch>, 3> pruned;
   std::array<std::vector<std::vector<int>>, 3> by_object;  // [k][object] -> coarse point indices
+  const std::array<features::Fpfh, 3> queries{*job.features[0], *job.features[1], *job.features[2]};
+  std::vector<std::vector<features::FeatureMatch>> matches =
+      db.feature_index.nearest(std::span<const features::Fpfh>(queries), params.pruning_neighbours);
   for (int k = 0; k < 3; ++k) {
-    pruned[k] = db.feature_index.nearest(*job.features[k], params.pruning_neighbours);
+    pruned[k] = std::move(matches[static_cast<std::size_t>(k)]);
     by_object[k].assign(num_objects, {});
     for (const features::FeatureMatch& m : pruned[k]) by_object[k][m.ref.object].push_back(m.ref.point);
   }
@@ -65,9 +108,7 @@ void run_triplet(int index, const TripletJob& job, const BatchRansacInput& input
   const double d01 = (p_in[0] - p_in[1]).norm(), d02 = (p_in[0] - p_in[2]).norm(),
                d12 = (p_in[1] - p_in[2]).norm();
   const double tol = params.triplet_dist_tol;
-  const std::span<const geometry::Vec3> free_world = params.use_free_space
-                                                         ? std::span<const geometry::Vec3>(input.free_cloud)
-                                                         : std::span<const geometry::Vec3>{};
+  const DistanceBand band01(d01, tol), band02(d02, tol), band12(d12, tol);
 
   Rng rng(derive_seed(seed, kRegistrationPurpose, static_cast<std::uint64_t>(index)));
   std::vector<int> second, third;
@@ -83,13 +124,17 @@ void run_triplet(int index, const TripletJob& job, const BatchRansacInput& input
       const geometry::Vec3& q1 = coarse[r1.point];
       second.clear();
       for (const int j : by_object[1][obj])
-        if (std::abs((coarse[j] - q1).norm() - d01) <= tol) second.push_back(j);
+        if (band01.may_match((coarse[j] - q1).squaredNorm()) &&
+            std::abs((coarse[j] - q1).norm() - d01) <= tol)
+          second.push_back(j);
       if (second.empty()) continue;
       const geometry::Vec3& q2 =
           coarse[second[std::uniform_int_distribution<std::size_t>(0, second.size() - 1)(rng)]];
       third.clear();
       for (const int j : by_object[2][obj])
-        if (std::abs((coarse[j] - q1).norm() - d02) <= tol && std::abs((coarse[j] - q2).norm() - d12) <= tol)
+        if (band02.may_match((coarse[j] - q1).squaredNorm()) &&
+            band12.may_match((coarse[j] - q2).squaredNorm()) &&
+            std::abs((coarse[j] - q1).norm() - d02) <= tol && std::abs((coarse[j] - q2).norm() - d12) <= tol)
           third.push_back(j);
       if (third.empty()) continue;
       const geometry::Vec3& q3 =
@@ -113,8 +158,20 @@ void run_triplet(int index, const TripletJob& job, const BatchRansacInput& input
     h.id = static_cast<std::int64_t>(index) * R + s;
     h.object = obj;
     h.T_world_object = fit->T_target_source;
-    h.evaluation =
-        evaluate(h.T_world_object, cloud, free_world, db.objects[obj].model.distance_field, eval_params);
+    if (input.keep > 0) {
+      std::optional<Evaluation> ev =
+          ops.evaluate_above(db, obj, h.T_world_object, clouds, eval_params, keep.bound());
+      if (!ev) {
+        ++times.registrations;
+        ++times.stopped;
+        times.evaluation += seconds_since(te);
+        continue;
+      }
+      h.evaluation = *ev;
+      keep.add(h.evaluation.log_weight);
+    } else {
+      h.evaluation = ops.evaluate(db, obj, h.T_world_object, clouds, eval_params);
+    }
     h.origin = HypothesisOrigin::ransac;
     h.triplet = index;
     h.sample = s;
@@ -235,11 +292,20 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
 
   // Steps 2-4 per triplet on worker threads; results merged in triplet order.
   const EvaluationParams eval_params = evaluation_params(params);
+  const HypothesisOps& ops = input.ops != nullptr ? *input.ops : field_ops();
+  EvaluationClouds clouds{cloud, {}, nullptr};
+  geometry::PointGrid free_grid;
+  if (params.use_free_space) {
+    clouds.free = input.free_cloud;
+    free_grid = geometry::PointGrid(input.free_cloud, free_grid_cell(params.res_free));
+    clouds.free_grid = &free_grid;
+  }
   const int n_jobs = static_cast<int>(jobs.size());
   int n_threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   n_threads = std::min(n_threads, n_jobs);
   std::vector<std::vector<Hypothesis>> per_triplet(jobs.size());
   std::vector<ThreadTimes> thread_times(static_cast<std::size_t>(n_threads));
+  std::vector<KeepBound> keep_bounds(static_cast<std::size_t>(n_threads), KeepBound(input.keep));
   std::atomic<int> next{0};
   std::atomic<bool> was_cancelled{false};
   const auto worker = [&](int t) {
@@ -251,7 +317,8 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
       const int i = next.fetch_add(1);
       if (i >= n_jobs) return;
       per_triplet[i].reserve(static_cast<std::size_t>(params.registrations_per_triplet));
-      run_triplet(i, jobs[i], input, db, params, eval_params, seed, per_triplet[i], thread_times[t]);
+      run_triplet(i, jobs[i], input, db, params, eval_params, clouds, ops, seed, per_triplet[i],
+                  thread_times[t], keep_bounds[t]);
     }
   };
   if (n_threads <= 1) {
@@ -267,6 +334,7 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
     st.registrations += tt.registrations;
     st.failed_registrations += tt.failed;
     st.triplets_processed += tt.processed;
+    st.evaluations_stopped += tt.stopped;
   }
   st.cancelled = was_cancelled.load();
 
@@ -276,6 +344,8 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
   result.reserve(total);
   for (auto& v : per_triplet) result.insert(result.end(), v.begin(), v.end());
   std::sort(result.begin(), result.end(), ranks_before);
+  if (input.keep > 0 && result.size() > static_cast<std::size_t>(input.keep))
+    result.resize(static_cast<std::size_t>(input.keep));
   return finish();
 }
 

@@ -23,6 +23,8 @@
 
 namespace haptoscope::recognition {
 
+class HypothesisOps;  // hypothesis_ops.hpp
+
 inline constexpr std::uint64_t kTripletPurpose = 0x7472697070ull;       // "tripp"
 inline constexpr std::uint64_t kRegistrationPurpose = 0x7265676973ull;  // "regis"
 
@@ -53,6 +55,13 @@ struct BatchRansacInput {
   // Patch-boundary mask (one per contact point; non-zero: on a patch boundary, never a triplet member,
   // §4.3). nullptr: no mask. Points with a zero normal are never triplet members either.
   const std::vector<std::uint8_t>* boundary = nullptr;
+  // The evaluation of every registration (hypothesis_ops.hpp); nullptr: field_ops().
+  const HypothesisOps* ops = nullptr;
+  // > 0: return only the best `keep` hypotheses (the methods keep at most np); an evaluation that
+  // certainly ranks below the `keep` best of its worker thread so far is stopped early
+  // (HypothesisOps::evaluate_above). The result is the first `keep` of the full result, whatever
+  // the thread count and schedule. 0: every hypothesis.
+  int keep = 0;
 };
 
 // What happened, for reports, the engine's per-stage timings and the bench.
@@ -62,6 +71,7 @@ struct BatchRansacStats {
   int triplets_processed = 0;    // triplets pruned and registered (< triplets_sampled when cancelled)
   int registrations = 0;         // successful registrations = hypotheses returned
   int failed_registrations = 0;  // samples that found no same-object, distance-consistent candidates
+  int evaluations_stopped = 0;   // registrations whose evaluation stopped early (keep > 0)
   bool cancelled = false;
   std::string message;  // why nothing (or less) was sampled: "fewer than 3 eligible points", ...
   // Seconds. features: normals + FPFH (wall); the others: summed over worker threads (CPU seconds).

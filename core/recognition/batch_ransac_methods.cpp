@@ -11,8 +11,8 @@ namespace {
 class BatchRansacRecognizer final : public Recognizer {
  public:
   BatchRansacRecognizer(const database::Database& db, const RecognitionParams& params, std::uint64_t seed,
-                        bool with_icp)
-      : db_(db), params_(params), base_(base_seed(seed, params)), with_icp_(with_icp) {}
+                        bool with_icp, const HypothesisOps& ops)
+      : db_(db), params_(params), base_(base_seed(seed, params)), with_icp_(with_icp), ops_(ops) {}
 
   StepOutput step(const StepInput& input, const std::atomic<bool>* cancel) override {
     const auto t0 = Clock::now();
@@ -25,13 +25,15 @@ class BatchRansacRecognizer final : public Recognizer {
     }
     const geometry::Cloud no_free;
     const geometry::Cloud& free = input.free_cloud != nullptr ? *input.free_cloud : no_free;
-    RansacRun run = run_ransac({*input.contact_cloud, free, input.viewpoints}, db_, params_,
-                               ransac_seed(base_, input.step), cancel, out.times);
+    BatchRansacInput ransac_input{*input.contact_cloud, free, input.viewpoints};
+    ransac_input.ops = &ops_;
+    ransac_input.keep = params_.num_hypotheses;  // only the best np are used
+    RansacRun run = run_ransac(ransac_input, db_, params_, ransac_seed(base_, input.step), cancel, out.times);
     if (run.stats.cancelled) return cancelled(out, t0);
     std::vector<TrackedHypothesis> next =
         as_tracked(std::move(run.hypotheses), input.step, static_cast<std::size_t>(params_.num_hypotheses));
     if (with_icp_) {  // §6.1.4: Batch RANSAC + ICP (+ free space)
-      if (!refine_icp(next, *input.contact_cloud, free, db_, params_, input.step, cancel, out.times))
+      if (!refine_icp(next, *input.contact_cloud, free, db_, params_, ops_, input.step, cancel, out.times))
         return cancelled(out, t0);
       sort_ranked(next);
     }
@@ -58,6 +60,7 @@ class BatchRansacRecognizer final : public Recognizer {
   RecognitionParams params_;
   std::uint64_t base_;
   bool with_icp_;
+  const HypothesisOps& ops_;
   IdCounter ids_;
   std::vector<TrackedHypothesis> state_;
 };
@@ -65,8 +68,8 @@ class BatchRansacRecognizer final : public Recognizer {
 }  // namespace
 
 std::unique_ptr<Recognizer> make_batch_ransac(const database::Database& db, const RecognitionParams& params,
-                                              std::uint64_t seed, bool with_icp) {
-  return std::make_unique<BatchRansacRecognizer>(db, params, seed, with_icp);
+                                              std::uint64_t seed, bool with_icp, const HypothesisOps& ops) {
+  return std::make_unique<BatchRansacRecognizer>(db, params, seed, with_icp, ops);
 }
 
 }  // namespace haptoscope::recognition::detail

@@ -35,8 +35,9 @@ IcpParams movable_icp(const RecognitionParams& p) {
 
 class BricpsfMovable final : public Recognizer {
  public:
-  BricpsfMovable(const database::Database& db, const RecognitionParams& params, std::uint64_t seed)
-      : db_(db), params_(params), ransac_params_(params), base_(base_seed(seed, params)) {
+  BricpsfMovable(const database::Database& db, const RecognitionParams& params, std::uint64_t seed,
+                 const HypothesisOps& ops)
+      : db_(db), params_(params), ransac_params_(params), base_(base_seed(seed, params)), ops_(ops) {
     ransac_params_.use_free_space = false;  // §5.5: free space is not used
     ransac_params_.num_triplets = params.num_triplets_movable;
     eval_ = evaluation_params(ransac_params_);
@@ -63,9 +64,8 @@ class BricpsfMovable final : public Recognizer {
       const auto k = static_cast<std::size_t>(i);
       TrackedHypothesis& th = evolved[k];
       Hypothesis& h = th.hypothesis;
-      const database::DatabaseObject& object = db_.objects[static_cast<std::size_t>(h.object)];
       const auto ta = Clock::now();
-      const IcpResult r = align_icp(pc_new, object.fine_tree, h.T_world_object, icp_);
+      const IcpResult r = ops_.refine(db_, h.object, pc_new, h.T_world_object, icp_);
       pen_icp[k] = icp_penalty(h.T_world_object, r.T_world_object, params_.max_motion,
                                params_.max_motion_rotation, params_.penalty_icp);
       h.T_world_object = r.T_world_object;  // T_k <- dT T_k
@@ -75,7 +75,7 @@ class BricpsfMovable final : public Recognizer {
       merged.insert(merged.end(), pc_new.begin(), pc_new.end());                  // ∪ PC_new
       th.map = geometry::voxel_grid_filter(merged, params_.voxel_leaf);
       const auto tb = Clock::now();
-      h.evaluation = evaluate(h.T_world_object, th.map, {}, object.model.distance_field, eval_);  // Eq 5.2
+      h.evaluation = ops_.evaluate(db_, h.object, h.T_world_object, {th.map, {}, nullptr}, eval_);  // Eq 5.2
       h.origin = HypothesisOrigin::evolved;
       icp_ms[k] = std::chrono::duration<double, std::milli>(tb - ta).count();
       eval_ms[k] = ms_since(tb);
@@ -92,8 +92,11 @@ class BricpsfMovable final : public Recognizer {
 
     // New hypotheses from Batch RANSAC on PC_new,t; their map is PC_new,t.
     const geometry::Cloud no_free;
-    RansacRun run = run_ransac({pc_new, no_free, input.viewpoints}, db_, ransac_params_,
-                               ransac_seed(base_, input.step), cancel, out.times);
+    BatchRansacInput ransac_input{pc_new, no_free, input.viewpoints};
+    ransac_input.ops = &ops_;
+    ransac_input.keep = params_.num_hypotheses;  // only the best np are used
+    RansacRun run =
+        run_ransac(ransac_input, db_, ransac_params_, ransac_seed(base_, input.step), cancel, out.times);
     if (run.stats.cancelled) return cancelled(out, t0);
     const auto te = Clock::now();
     std::vector<TrackedHypothesis> fresh =
@@ -101,9 +104,8 @@ class BricpsfMovable final : public Recognizer {
     const geometry::Cloud new_map = geometry::voxel_grid_filter(pc_new, params_.voxel_leaf);
     for (TrackedHypothesis& th : fresh) {
       th.map = new_map;
-      const database::DatabaseObject& object = db_.objects[static_cast<std::size_t>(th.hypothesis.object)];
-      th.hypothesis.evaluation =
-          evaluate(th.hypothesis.T_world_object, th.map, {}, object.model.distance_field, eval_);
+      th.hypothesis.evaluation = ops_.evaluate(db_, th.hypothesis.object, th.hypothesis.T_world_object,
+                                               {th.map, {}, nullptr}, eval_);
     }
 
     // Eq 5.6 over all hypotheses weighed this step, then Eq 5.5.
@@ -153,6 +155,7 @@ class BricpsfMovable final : public Recognizer {
   EvaluationParams eval_;
   IcpParams icp_;
   std::uint64_t base_;
+  const HypothesisOps& ops_;
   IdCounter ids_;
   std::vector<TrackedHypothesis> state_;
 };
@@ -160,8 +163,9 @@ class BricpsfMovable final : public Recognizer {
 }  // namespace
 
 std::unique_ptr<Recognizer> make_bricpsf_movable(const database::Database& db,
-                                                 const RecognitionParams& params, std::uint64_t seed) {
-  return std::make_unique<BricpsfMovable>(db, params, seed);
+                                                 const RecognitionParams& params, std::uint64_t seed,
+                                                 const HypothesisOps& ops) {
+  return std::make_unique<BricpsfMovable>(db, params, seed, ops);
 }
 
 }  // namespace haptoscope::recognition::detail

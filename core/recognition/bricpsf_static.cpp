@@ -15,8 +15,9 @@ namespace {
 
 class BricpsfStatic final : public Recognizer {
  public:
-  BricpsfStatic(const database::Database& db, const RecognitionParams& params, std::uint64_t seed)
-      : db_(db), params_(params), base_(base_seed(seed, params)) {}
+  BricpsfStatic(const database::Database& db, const RecognitionParams& params, std::uint64_t seed,
+                const HypothesisOps& ops)
+      : db_(db), params_(params), base_(base_seed(seed, params)), ops_(ops) {}
 
   StepOutput step(const StepInput& input, const std::atomic<bool>* cancel) override {
     const auto t0 = Clock::now();
@@ -33,14 +34,16 @@ class BricpsfStatic final : public Recognizer {
 
     // Algorithm 1 lines 3-7: evolve S_{t-1} with ICP (limited) and Eq 5.1.
     std::vector<TrackedHypothesis> evolved = state_;
-    if (!refine_icp(evolved, contact, free, db_, params_, input.step, cancel, out.times))
+    if (!refine_icp(evolved, contact, free, db_, params_, ops_, input.step, cancel, out.times))
       return cancelled(out, t0);
     for (TrackedHypothesis& h : evolved) h.hypothesis.origin = HypothesisOrigin::evolved;
     evolved = drop_near_duplicates(std::move(evolved));  // see hypothesis_state.hpp (§5.3.1)
 
     // Algorithm 1 line 8: S'_t = BatchRansac(PC_cum,t, PC_free,t).
-    RansacRun run = run_ransac({contact, free, input.viewpoints}, db_, params_,
-                               ransac_seed(base_, input.step), cancel, out.times);
+    BatchRansacInput ransac_input{contact, free, input.viewpoints};
+    ransac_input.ops = &ops_;
+    ransac_input.keep = params_.num_hypotheses;  // only the best np are used
+    RansacRun run = run_ransac(ransac_input, db_, params_, ransac_seed(base_, input.step), cancel, out.times);
     if (run.stats.cancelled) return cancelled(out, t0);
     const auto np = static_cast<std::size_t>(params_.num_hypotheses);
     std::vector<TrackedHypothesis> fresh = as_tracked(std::move(run.hypotheses), input.step, np);
@@ -72,6 +75,7 @@ class BricpsfStatic final : public Recognizer {
   const database::Database& db_;
   RecognitionParams params_;
   std::uint64_t base_;
+  const HypothesisOps& ops_;
   IdCounter ids_;
   std::vector<TrackedHypothesis> state_;
 };
@@ -79,8 +83,8 @@ class BricpsfStatic final : public Recognizer {
 }  // namespace
 
 std::unique_ptr<Recognizer> make_bricpsf_static(const database::Database& db, const RecognitionParams& params,
-                                                std::uint64_t seed) {
-  return std::make_unique<BricpsfStatic>(db, params, seed);
+                                                std::uint64_t seed, const HypothesisOps& ops) {
+  return std::make_unique<BricpsfStatic>(db, params, seed, ops);
 }
 
 }  // namespace haptoscope::recognition::detail

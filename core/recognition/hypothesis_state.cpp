@@ -101,22 +101,25 @@ RansacRun run_ransac(const BatchRansacInput& input, const database::Database& db
 
 bool refine_icp(std::vector<TrackedHypothesis>& hyps, const geometry::Cloud& contact,
                 const geometry::Cloud& free, const database::Database& db, const RecognitionParams& params,
-                int step, const std::atomic<bool>* cancel, StageTimes& times) {
+                const HypothesisOps& ops, int step, const std::atomic<bool>* cancel, StageTimes& times) {
   const IcpParams icp = icp_params(params);
   const EvaluationParams eval = evaluation_params(params);
-  const std::span<const geometry::Vec3> free_world =
-      params.use_free_space ? std::span<const geometry::Vec3>(free) : std::span<const geometry::Vec3>{};
+  EvaluationClouds clouds{contact, {}, nullptr};
+  geometry::PointGrid free_grid;
+  if (params.use_free_space) {
+    clouds.free = free;
+    free_grid = geometry::PointGrid(free, free_grid_cell(params.res_free));
+    clouds.free_grid = &free_grid;
+  }
   std::vector<double> icp_ms(hyps.size(), 0.0), eval_ms(hyps.size(), 0.0);
   const bool done = parallel_for(static_cast<int>(hyps.size()), cancel, [&](int i) {
     TrackedHypothesis& th = hyps[static_cast<std::size_t>(i)];
     Hypothesis& h = th.hypothesis;
-    const database::DatabaseObject& object = db.objects[static_cast<std::size_t>(h.object)];
     const auto t0 = Clock::now();
-    const IcpResult r = align_icp(contact, object.fine_tree, h.T_world_object, icp);  // Algorithm 1 line 4
+    const IcpResult r = ops.refine(db, h.object, contact, h.T_world_object, icp);  // Algorithm 1 line 4
     const auto t1 = Clock::now();
     h.T_world_object = r.T_world_object;
-    h.evaluation = evaluate(h.T_world_object, contact, free_world, object.model.distance_field,
-                            eval);  // Algorithm 1 line 5 (Eq 5.1)
+    h.evaluation = ops.evaluate(db, h.object, h.T_world_object, clouds, eval);  // Algorithm 1 line 5 (Eq 5.1)
     icp_ms[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::milli>(t1 - t0).count();
     eval_ms[static_cast<std::size_t>(i)] = ms_since(t1);
     HypothesisStepRecord record;

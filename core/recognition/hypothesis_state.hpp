@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/recognition/batch_ransac.hpp"
+#include "core/recognition/hypothesis_ops.hpp"
 #include "core/recognition/icp.hpp"
 #include "core/recognition/recognizer.hpp"
 
@@ -76,12 +77,12 @@ struct RansacRun {
 
 // Lines 4-5 of Algorithm 1 (and §6.1.4): every hypothesis' pose refined by ICP of `contact` onto its
 // object (limited to the maximum pose change of `icp`), then re-evaluated (Eq 5.1; free space when
-// params.use_free_space). Opens each hypothesis' history entry of `step` with the ICP correction.
-// Returns false when cancelled (the hypotheses are then partly refined: discard them).
+// params.use_free_space), both through `ops`. Opens each hypothesis' history entry of `step` with the
+// ICP correction. Returns false when cancelled (the hypotheses are then partly refined: discard them).
 [[nodiscard]] bool refine_icp(std::vector<TrackedHypothesis>& hyps, const geometry::Cloud& contact,
                               const geometry::Cloud& free, const database::Database& db,
-                              const RecognitionParams& params, int step, const std::atomic<bool>* cancel,
-                              StageTimes& times);
+                              const RecognitionParams& params, const HypothesisOps& ops, int step,
+                              const std::atomic<bool>* cancel, StageTimes& times);
 
 // Batch RANSAC hypotheses (best first, at most `keep`) as new tracked hypotheses of step `step`
 // (origin ransac, id -1 until record_step).
@@ -107,12 +108,13 @@ void add_ransac_times(StageTimes& times, const BatchRansacStats& stats);
 // The methods (batch_ransac_methods.cpp, bricpsf_static.cpp, bricpsf_movable.cpp).
 [[nodiscard]] std::unique_ptr<Recognizer> make_batch_ransac(const database::Database& db,
                                                             const RecognitionParams& params,
-                                                            std::uint64_t seed, bool with_icp);
+                                                            std::uint64_t seed, bool with_icp,
+                                                            const HypothesisOps& ops);
 [[nodiscard]] std::unique_ptr<Recognizer> make_bricpsf_static(const database::Database& db,
                                                               const RecognitionParams& params,
-                                                              std::uint64_t seed);
+                                                              std::uint64_t seed, const HypothesisOps& ops);
 [[nodiscard]] std::unique_ptr<Recognizer> make_bricpsf_movable(const database::Database& db,
                                                                const RecognitionParams& params,
-                                                               std::uint64_t seed);
+                                                               std::uint64_t seed, const HypothesisOps& ops);
 
 }  // namespace haptoscope::recognition::detail

@@ -33,8 +33,9 @@ void match(std::span<const geometry::Vec3> source_world, const geometry::KdTree&
   }
 }
 
-// Clamps D = T_initial^-1 T (object frame) to the limits; returns true if it had to.
-bool clamp_change(geometry::Pose& D, const IcpParams& params) {
+}  // namespace
+
+bool clamp_pose_change(geometry::Pose& D, const IcpParams& params) {
   bool limited = false;
   const Eigen::AngleAxisd aa(D.linear());
   if (aa.angle() > params.max_rotation) {
@@ -48,8 +49,6 @@ bool clamp_change(geometry::Pose& D, const IcpParams& params) {
   }
   return limited;
 }
-
-}  // namespace
 
 IcpParams icp_params(const RecognitionParams& params) {
   return {params.icp_max_iterations, params.icp_max_correspondence, params.icp_max_translation,
@@ -78,7 +77,7 @@ IcpResult align_icp(std::span<const geometry::Vec3> source_world, const geometry
     // so T_world_object' = T * fit^-1.
     geometry::Pose next = T * fit.T_target_source.inverse(Eigen::Isometry);
     geometry::Pose D = T_initial_inv * next;
-    result.limited = clamp_change(D, params);
+    result.limited = clamp_pose_change(D, params);
     next = T_world_object_initial * D;
     next.linear() = Eigen::Quaterniond(next.linear()).normalized().toRotationMatrix();  // no drift
 

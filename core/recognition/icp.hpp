@@ -43,6 +43,10 @@ struct IcpResult {
   int correspondences = 0;         // pairs within max_correspondence_distance at the returned pose
 };
 
+// The limit on its own: scales the translation of D = T_initial^-1 T (object frame) down to at most
+// max_translation and its rotation angle to at most max_rotation (same axis); true if it had to.
+bool clamp_pose_change(geometry::Pose& D, const IcpParams& params);
+
 // Fewer than 3 correspondences or a degenerate fit stops the iterations (converged = false) and keeps
 // the pose reached so far. Deterministic: single-threaded, exact nearest neighbours.
 [[nodiscard]] IcpResult align_icp(std::span<const geometry::Vec3> source_world,

@@ -20,6 +20,8 @@ struct Database;
 
 namespace haptoscope::recognition {
 
+class HypothesisOps;  // hypothesis_ops.hpp
+
 enum class Method { batch_ransac, batch_ransac_icp, bricpsf, bricpsf_movable };
 [[nodiscard]] bool parse_method(const std::string& text, Method& out);  // "batch-ransac", ...
 [[nodiscard]] const char* to_string(Method method);
@@ -28,20 +30,20 @@ enum class Method { batch_ransac, batch_ransac_icp, bricpsf, bricpsf_movable };
 struct HypothesisStepRecord {
   int step = 0;
   double weight = 0.0, wt_cont = 0.0, wt_free = 0.0, log_weight = 0.0;
-  int rank = -1;                                              // 0 = top-1 at this step
+  int rank = -1;                                               // 0 = top-1 at this step
   geometry::Pose icp_correction = geometry::Pose::Identity();  // world frame: T_after = correction * T_before
 };
 
 struct TrackedHypothesis {
   Hypothesis hypothesis;  // current pose and evaluation; id stable over steps
   std::vector<HypothesisStepRecord> history;
-  geometry::Cloud map;    // movable method: the hypothesis's own object map PC^k_cum,t (world); else empty
+  geometry::Cloud map;  // movable method: the hypothesis's own object map PC^k_cum,t (world); else empty
 };
 
 // What a method receives per exploration step (plain values from core/mapping).
 struct StepInput {
   int step = 0;
-  bool valid = true;                       // invalid steps keep the state (movable: object not moved)
+  bool valid = true;                               // invalid steps keep the state (movable: object not moved)
   const geometry::Cloud* contact_cloud = nullptr;  // PC_cum,t (static methods)
   const geometry::Cloud* free_cloud = nullptr;     // PC_free,t (may be empty; ignored when movable)
   const geometry::Cloud* new_points = nullptr;     // PC_new,t: this step's contact points (movable)
@@ -71,6 +73,12 @@ class Recognizer {
 // A recogniser of the given method over a loaded database. Every random draw derives from
 // (seed, step, params_hash(params)), so a run is deterministic. The database must outlive it.
 [[nodiscard]] std::unique_ptr<Recognizer> make_recognizer(Method method, const database::Database& db,
-                                                          const RecognitionParams& params, std::uint64_t seed);
+                                                          const RecognitionParams& params,
+                                                          std::uint64_t seed);
+// The same method with its per-hypothesis evaluation and ICP done by `ops` (hypothesis_ops.hpp; the
+// overload above uses field_ops()). `ops` must outlive the recogniser.
+[[nodiscard]] std::unique_ptr<Recognizer> make_recognizer(Method method, const database::Database& db,
+                                                          const RecognitionParams& params, std::uint64_t seed,
+                                                          const HypothesisOps& ops);
 
 }  // namespace haptoscope::recognition
