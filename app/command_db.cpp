@@ -140,7 +140,7 @@ void print_summary(const database::BuildSummary& s, double coverage_target) {
   for (const ObjectReport& r : s.objects)
     if (r.status != ObjectStatus::failed && r.coverage_of_reachable < coverage_target)
       std::printf(
-          "warning: %s: coverage of the reachable surface %.1f %% is below the %.0f %% target (coverage %.1f "
+          "warning: %s: coverage of the reachable surface %.1f %% is below the %.0f %% target (raw coverage %.1f "
           "%%, reachable %.1f %%)\n",
           r.name.c_str(), 100.0 * r.coverage_of_reachable, 100.0 * coverage_target, 100.0 * r.coverage,
           100.0 * r.reachable);
