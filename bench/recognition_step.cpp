@@ -33,6 +33,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -57,6 +58,13 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// CPU seconds of the whole process (both worker threads): robust to other load on the machine.
+double process_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 [[noreturn]] void die(const std::string& message) {
@@ -182,6 +190,7 @@ struct StepFigures {
   bool valid = true;
   std::size_t contact_points = 0, free_points = 0;
   double mapping_ms = 0.0, free_space_ms = 0.0, recognition_ms = 0.0, total_ms = 0.0;
+  double recognition_cpu_ms = 0.0;  // process CPU of the recognizer step (both threads)
   recognition::StageTimes stages;
   std::string top1;
   std::vector<recognition::Hypothesis> ranked;
@@ -247,10 +256,12 @@ std::vector<StepFigures> run(const session::Session& session, const std::vector<
     input.valid = m.valid;
     input.contact_cloud = &m.cumulative_cloud;
     input.free_cloud = &m.free_space_cloud;
+    const double c0 = process_cpu_ms();
     const auto t0 = Clock::now();
     recognition::StepOutput o = recognizer->step(input, nullptr);
     StepFigures f;
     f.recognition_ms = ms_since(t0);
+    f.recognition_cpu_ms = process_cpu_ms() - c0;
     f.step = static_cast<int>(k);
     f.valid = m.valid;
     f.contact_points = m.cumulative_cloud.size();
@@ -262,8 +273,9 @@ std::vector<StepFigures> run(const session::Session& session, const std::vector<
     f.top1 = o.ranked.empty()
                  ? "(none)"
                  : db.objects[static_cast<std::size_t>(o.ranked.front().hypothesis.object)].info.name;
-    std::printf("  %-8s step %2zu  %4zu contact %5zu free  %9.1f ms  top-1 %s\n", label, k, f.contact_points,
-                f.free_points, f.total_ms, f.top1.c_str());
+    std::printf("  %-8s step %2zu  %4zu contact %5zu free  %9.1f ms wall  %9.1f ms CPU  top-1 %s\n", label, k,
+                f.contact_points, f.free_points, f.total_ms, f.recognition_cpu_ms + f.mapping_ms,
+                f.top1.c_str());
     std::fflush(stdout);
     for (const recognition::TrackedHypothesis& t : o.ranked) f.ranked.push_back(t.hypothesis);
     out.push_back(f);
@@ -447,9 +459,15 @@ int main(int argc, char** argv) {
       "\nours, %zu steps: median %.1f ms (budget <= 250) %s, p95 %.1f ms (budget <= 500) %s, max %.1f ms\n",
       all.size(), median, median <= 250.0 ? "OK" : "OVER", p95, p95 <= 500.0 ? "OK" : "OVER",
       percentile(all, 1.0));
+  std::vector<double> cpu;
+  for (const StepFigures& f : ours) cpu.push_back(f.recognition_cpu_ms + f.mapping_ms);
   std::printf(
-      "stage means per step (ms; features and free space wall, the others CPU summed over the 2 "
-      "worker threads):\n");
+      "ours, %zu steps, process CPU per step (both threads; wall >= CPU / 2 on 2 cores): median %.1f ms, p95 "
+      "%.1f ms\n",
+      cpu.size(), percentile(cpu, 0.5), percentile(cpu, 0.95));
+  std::printf(
+      "stage means per step (ms; features and free space wall, the others thread wall time summed over the 2 "
+      "worker threads, inflated when the machine is loaded):\n");
   print_stages("ours", stage_means(ours, steps));
   if (!base.empty()) {
     const std::size_t n = base.size();
@@ -462,6 +480,13 @@ int main(int argc, char** argv) {
     std::printf("same steps 0-%zu:\n", n - 1);
     print_stages("ours", stage_means(ours, n));
     print_stages("baseline", stage_means(base, n));
+    double co = 0.0, cb = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      co += ours[i].recognition_cpu_ms + ours[i].mapping_ms;
+      cb += base[i].recognition_cpu_ms + base[i].mapping_ms;
+    }
+    std::printf("baseline/ours, steps 0-%zu, process CPU: %.1f / %.1f s = %.1fx\n", n - 1, cb / 1e3, co / 1e3,
+                cb / co);
     std::printf(
         "baseline/ours, steps 0-%zu: median %.1f / %.1f ms = %.1fx, total %.1f / %.1f s = %.1fx "
         "(target >= 10x) %s\n",
