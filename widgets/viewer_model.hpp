@@ -70,11 +70,11 @@ class ViewerModel {
   [[nodiscard]] ViewerLog& log() { return log_; }
   [[nodiscard]] const ViewerLog& log() const { return log_; }
 
-  // Annotations (issue 7, docs/annotations_viewer.md): the session's annotation layer, opened with the
-  // session; read-only (annotations()->read_only_reason()) when another editor has it. Every edit,
-  // undo and redo is one transaction in the session file. The engine runs on the annotated session
-  // (invalid steps skipped, masked sensels ignored, edited ground truth in the metrics); after an
-  // edit, results_stale() says the shown results no longer match until restart_engine().
+  // Annotations (issue 7, docs/annotations.md "In the viewer"): the session's annotation layer, opened with
+  // the session; read-only (annotations()->read_only_reason()) when another editor has it. Every edit, undo
+  // and redo is one transaction in the session file. The engine runs on the annotated session (invalid steps
+  // skipped, masked sensels ignored, edited ground truth in the metrics); after an edit, results_stale() says
+  // the shown results no longer match until restart_engine().
   [[nodiscard]] const annotation::AnnotationStore* annotations() const { return annotations_.get(); }
   Status edit_annotations(annotation::Edit edit);
   Status undo_annotation();
