@@ -110,7 +110,7 @@ void draw_accept(PanelContext& ctx, GroundTruthState& st, bool propagate) {
   const std::string label =
       "Accept hypothesis " + std::to_string(rank + 1) + " (" + object + ") as ground truth";
   if (ImGui::Button(label.c_str()) && !object.empty()) {
-    apply_annotation_edit(ctx, annotation::accept_hypothesis(ctx.model.step(), rank, object, h.T_world_object,
+    apply_annotation_edit(ctx, annotation::accept_hypothesis(ctx.model.step(), rank + 1, object, h.T_world_object,
                                                              propagate, ctx.model.steps()));
     st.loaded_step = -1;  // reload the fields from the new pose
   }
