@@ -404,6 +404,17 @@ Edit set_ground_truth(const std::optional<std::string>& object, int step,
   return e;
 }
 
+Edit set_ground_truth_object(const std::optional<std::string>& object) {
+  return {object ? "set ground-truth object " + *object : std::string("remove the ground-truth object"),
+          {change(Table::ground_truth_object, text_value(object))}};
+}
+
+Edit clear_ground_truth_pose(int step) {
+  Change c = change(Table::ground_truth_pose, std::nullopt);
+  c.key.step = step;
+  return {"remove the ground-truth pose of step " + std::to_string(step), {c}};
+}
+
 Edit accept_hypothesis(int step, int rank, const std::string& object, const geometry::Pose& T_world_object,
                        bool propagate, int steps) {
   Edit e = set_ground_truth(object, step, T_world_object, propagate, steps);

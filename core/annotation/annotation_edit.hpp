@@ -89,6 +89,10 @@ struct Problem {
 // steps - 1 (a static object).
 [[nodiscard]] Edit set_ground_truth(const std::optional<std::string>& object, int step,
                                     const geometry::Pose& T_world_object, bool propagate, int steps);
+// The ground-truth object alone (nullopt removes it: only allowed when no pose is annotated).
+[[nodiscard]] Edit set_ground_truth_object(const std::optional<std::string>& object);
+// Removes the annotated pose of `step` (the recorded one applies again).
+[[nodiscard]] Edit clear_ground_truth_pose(int step);
 // "Accept hypothesis k as ground truth": its object and pose become the ground truth of `step`.
 [[nodiscard]] Edit accept_hypothesis(int step, int rank, const std::string& object,
                                      const geometry::Pose& T_world_object, bool propagate, int steps);

@@ -111,3 +111,26 @@ TEST(AnnotationUndo, AHistoryThatNoLongerMatchesIsRefused) {
 
 }  // namespace
 }  // namespace haptoscope::annotation::test
+
+namespace haptoscope::annotation::test {
+namespace {
+
+TEST(AnnotationUndo, GroundTruthObjectAndPoseSeparately) {
+  TempDir dir;
+  const std::string path = write_session(dir.file("s.hsession"));
+  auto store = open_store(path);
+  expect_ok(store->apply(set_ground_truth_object(std::string("cup"))));
+  expect_ok(store->apply(
+      set_ground_truth(std::nullopt, 2, geometry::pose_from_xyz_rpy(0, 0, 0.1, 0, 0, 0), false, 6)));
+  EXPECT_FALSE(store->apply(set_ground_truth_object(std::nullopt)).ok());  // a pose still needs it
+  expect_ok(store->apply(clear_ground_truth_pose(2)));
+  expect_ok(store->apply(set_ground_truth_object(std::nullopt)));
+  EXPECT_FALSE(store->annotations().ground_truth_object.has_value());
+  expect_ok(store->undo());
+  expect_ok(store->undo());
+  EXPECT_EQ(store->annotations().ground_truth_object, "cup");
+  EXPECT_EQ(store->annotations().ground_truth_poses.size(), 1u);
+}
+
+}  // namespace
+}  // namespace haptoscope::annotation::test
