@@ -52,12 +52,22 @@ TEST(Bricpsf, KeepsACorrectHypothesisOnceItExists) {
         EXPECT_EQ(o.ranked[i].history.back().weight, o.ranked[i].hypothesis.evaluation.weight);
       }
     }
-    // The correct hypothesis found at step 0 is kept: the step-0 top-1 stays in the state (same id)
-    // and the top-1 of later steps is a step-0 hypothesis evolved with ICP (several correct step-0
-    // hypotheses converge to the same pose, so which of them ranks first may change), one history
-    // entry per step.
-    const std::int64_t id0 = out[0].ranked.front().hypothesis.id;
-    for (int t = 1; t < 3; ++t) {
+    // A correct hypothesis, once it exists, is kept: it stays in the state (same id, pose right). It
+    // is the one of the right object with the smallest pose error < 3 mm at the first step that has
+    // one (step 0 or 1; which RANSAC draw lands within 3 mm depends on the database's clouds). The
+    // top-1 of later steps is a step-0 hypothesis evolved with ICP (several correct hypotheses
+    // converge to the same pose, so which of them ranks first may change), one history entry per step.
+    const TrackedHypothesis* correct0 = nullptr;
+    int next = 0;  // the step after the one where correct0 was found
+    for (; next < 2 && correct0 == nullptr; ++next)
+      for (const TrackedHypothesis& h : out[static_cast<std::size_t>(next)].ranked)
+        if (h.hypothesis.object == blocks && pose_error(model, truth, h.hypothesis.T_world_object) < 0.003 &&
+            (correct0 == nullptr || pose_error(model, truth, h.hypothesis.T_world_object) <
+                                        pose_error(model, truth, correct0->hypothesis.T_world_object)))
+          correct0 = &h;
+    ASSERT_NE(correct0, nullptr) << "seed " << seed << ": no correct hypothesis at step 0 or 1";
+    const std::int64_t id0 = correct0->hypothesis.id;
+    for (int t = next; t < 3; ++t) {
       const auto& state = out[static_cast<std::size_t>(t)].ranked;
       const auto kept = std::find_if(state.begin(), state.end(),
                                      [&](const TrackedHypothesis& h) { return h.hypothesis.id == id0; });
