@@ -25,6 +25,7 @@ void create_imgui_context(const ImGuiOptions& options) {
   ImGui::StyleColorsDark();
   ImGuiStyle& style = ImGui::GetStyle();
   style.WindowRounding = 0.0f;
+  style.Colors[ImGuiCol_WindowBg].w = 1.0f;  // opaque: figures show no window behind another
   style.ScaleAllSizes(options.scale);
   bool loaded = false;
   for (const char* path : kFontPaths) {

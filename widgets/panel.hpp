@@ -20,6 +20,22 @@ struct PanelRect {  // default placement as fractions of the work area (below th
   float x = 0, y = 0, w = 1, h = 1;
 };
 
+// The default layout's slots (fractions of the work area). Panels given the same slot share one
+// window as tabs, so that panels added in parallel do not overlap.
+namespace slot {
+inline constexpr PanelRect top{0.0f, 0.0f, 1.0f, 0.09f};
+inline constexpr PanelRect left{0.0f, 0.09f, 0.42f, 0.56f};
+inline constexpr PanelRect center{0.42f, 0.09f, 0.30f, 0.56f};
+inline constexpr PanelRect right{0.72f, 0.09f, 0.28f, 0.56f};
+inline constexpr PanelRect bottom_left{0.0f, 0.65f, 0.52f, 0.35f};
+inline constexpr PanelRect bottom_center{0.52f, 0.65f, 0.26f, 0.35f};
+inline constexpr PanelRect bottom_right{0.78f, 0.65f, 0.22f, 0.35f};
+}  // namespace slot
+
+[[nodiscard]] inline bool same_rect(const PanelRect& a, const PanelRect& b) {
+  return a.x == b.x && a.y == b.y && a.w == b.w && a.h == b.h;
+}
+
 struct PanelInfo {
   const char* name;   // stable id for --panel, recipes and ui.open: "scene", "timeline", ...
   const char* title;  // window title
@@ -34,11 +50,18 @@ struct PanelInfo {
 [[nodiscard]] const PanelInfo* find_panel(const std::string& name);  // nullptr if unknown
 
 // The panels (one file each: widgets/<name>_panel.cpp).
+void draw_timeline_panel(PanelContext& ctx);
+void draw_tactile_panel(PanelContext& ctx);
+void draw_hypotheses_panel(PanelContext& ctx);
+void draw_plots_panel(PanelContext& ctx);
+void draw_parameters_panel(PanelContext& ctx);
+void draw_session_panel(PanelContext& ctx);
+void draw_log_panel(PanelContext& ctx);
 void draw_scene_panel(PanelContext& ctx);
 nlohmann::json save_scene_settings(PanelContext& ctx);
 void load_scene_settings(PanelContext& ctx, const nlohmann::json& settings);
 void draw_annotation_panel(PanelContext& ctx);  // issue 7: annotation_panel.cpp, annotation_*.cpp
-void draw_ab_compare_panel(PanelContext& ctx);   // issue 7: ab_compare_panel.cpp
+void draw_ab_compare_panel(PanelContext& ctx);  // issue 7: ab_compare_panel.cpp
 nlohmann::json save_ab_compare_settings(PanelContext& ctx);
 void load_ab_compare_settings(PanelContext& ctx, const nlohmann::json& settings);
 

@@ -5,17 +5,24 @@
 namespace haptoscope::widgets {
 
 namespace {
-// Default layout for a 16:10 window: Timeline across the top, views in the middle row, tables below.
+// Default layout for a 16:10 window: Timeline across the top, views in the middle row, tables below;
+// panels in the same slot are tabs of one window.
 const std::array kPanels = {
-    PanelInfo{"scene",
-              "3-D Scene",
-              {0.0f, 0.0f, 0.5f, 0.62f},
-              draw_scene_panel,
-              save_scene_settings,
-              load_scene_settings},
+    PanelInfo{"timeline", "Timeline", slot::top, draw_timeline_panel},
+    PanelInfo{"scene", "3-D Scene", slot::left, draw_scene_panel, save_scene_settings, load_scene_settings},
+    PanelInfo{"tactile", "Tactile Images", slot::center, draw_tactile_panel},
+    PanelInfo{"plots", "Plots", slot::right, draw_plots_panel},
+    PanelInfo{"hypotheses", "Hypotheses", slot::bottom_left, draw_hypotheses_panel},
+    PanelInfo{"parameters", "Parameters", slot::bottom_center, draw_parameters_panel},
+    PanelInfo{"session", "Session info", slot::bottom_right, draw_session_panel},
+    PanelInfo{"log", "Log", slot::bottom_right, draw_log_panel},
     PanelInfo{"annotations", "Annotations", {0.72f, 0.0f, 0.28f, 1.0f}, draw_annotation_panel},
-    PanelInfo{"ab_compare", "A/B comparison", {0.0f, 0.5f, 0.72f, 0.5f}, draw_ab_compare_panel,
-              save_ab_compare_settings, load_ab_compare_settings},
+    PanelInfo{"ab_compare",
+              "A/B comparison",
+              {0.0f, 0.5f, 0.72f, 0.5f},
+              draw_ab_compare_panel,
+              save_ab_compare_settings,
+              load_ab_compare_settings},
 };
 }  // namespace
 

@@ -4,6 +4,8 @@
 #include <imgui_stdlib.h>
 
 #include <algorithm>
+#include <string>
+#include <vector>
 
 #include "widgets/panel.hpp"
 
@@ -34,6 +36,10 @@ void advance_playback(ViewerModel& model, ViewerUi& ui) {
   while (ui.play_accumulator >= 1.0) {
     ui.play_accumulator -= 1.0;
     if (model.step() + 1 >= model.steps()) {
+      if (ui.loop) {
+        model.set_step(0);
+        continue;
+      }
       ui.playing = false;
       ui.play_accumulator = 0.0;
       break;
@@ -133,12 +139,38 @@ FrameResult draw_viewer_frame(ViewerModel& model, ViewerUi& ui) {
   result = draw_menu(model, ui, menu_height);
   const float work_w = io.DisplaySize.x, work_h = std::max(1.0f, io.DisplaySize.y - menu_height);
   const ImGuiCond cond = ui.headless || ui.reset_layout ? ImGuiCond_Always : ImGuiCond_FirstUseEver;
+  // Open panels grouped by slot (rect): one window per slot, tabs when several share it.
+  std::vector<std::vector<const PanelInfo*>> groups;
   for (const PanelInfo& p : panels()) {
-    bool& open = ui.open.try_emplace(p.name, true).first->second;
-    if (!open) continue;
-    ImGui::SetNextWindowPos(ImVec2(p.rect.x * work_w, menu_height + p.rect.y * work_h), cond);
-    ImGui::SetNextWindowSize(ImVec2(p.rect.w * work_w, p.rect.h * work_h), cond);
-    if (ImGui::Begin(p.title, &open, ImGuiWindowFlags_NoCollapse)) p.draw(ctx);
+    if (!ui.open.try_emplace(p.name, true).first->second) continue;
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const auto& g) { return same_rect(g.front()->rect, p.rect); });
+    if (it == groups.end())
+      groups.push_back({&p});
+    else
+      it->push_back(&p);
+  }
+  for (const auto& group : groups) {
+    const PanelRect& r = group.front()->rect;
+    ImGui::SetNextWindowPos(ImVec2(r.x * work_w, menu_height + r.y * work_h), cond);
+    ImGui::SetNextWindowSize(ImVec2(r.w * work_w, r.h * work_h), cond);
+    if (group.size() == 1) {
+      const PanelInfo& p = *group.front();
+      if (ImGui::Begin(p.title, &ui.open[p.name], ImGuiWindowFlags_NoCollapse)) p.draw(ctx);
+      ImGui::End();
+      continue;
+    }
+    const std::string id = std::string("###slot_") + group.front()->name;
+    if (ImGui::Begin(id.c_str(), nullptr, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar) &&
+        ImGui::BeginTabBar("##tabs", ImGuiTabBarFlags_Reorderable)) {
+      for (const PanelInfo* p : group) {
+        if (ImGui::BeginTabItem(p->title, &ui.open[p->name])) {
+          p->draw(ctx);
+          ImGui::EndTabItem();
+        }
+      }
+      ImGui::EndTabBar();
+    }
     ImGui::End();
   }
   ui.reset_layout = false;

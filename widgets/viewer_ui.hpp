@@ -15,6 +15,7 @@ struct ViewerUi {
   std::string only_panel;     // non-empty: draw only this panel, filling the display (render --panel)
   bool reset_layout = false;  // place every panel at its default rect on the next frame
   bool playing = false;       // Timeline play
+  bool loop = false;          // playback restarts at step 0 after the last step
   double play_steps_per_second = 2.0;
   double play_accumulator = 0.0;
   std::map<std::string, bool> open;  // panel name -> window open

@@ -1,0 +1,125 @@
+// Hypotheses panel: the top-k table of the current step (rank, object, weight, wt_cont, wt_free,
+// origin, age, last ICP correction, pose error vs ground truth, weight sparkline). Clicking a row
+// selects the hypothesis everywhere (clicking it again clears the selection).
+
+#include <imgui.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "core/engine/metrics.hpp"
+#include "widgets/panel.hpp"
+
+namespace haptoscope::widgets {
+
+namespace {
+
+struct HypothesesPanelState {
+  int k = 10;
+};
+
+// Pose error (METHOD.md §11, unbounded) of a hypothesis of the true object; < 0 when not applicable.
+double pose_error_mm(const ViewerModel& model, const recognition::Hypothesis& h, int step) {
+  const session::Session* s = model.session();
+  const database::Database* db = model.database();
+  if (!s || !db || !s->has_ground_truth || step >= static_cast<int>(s->ground_truth.T_world_object.size()))
+    return -1;
+  const auto truth = db->find(s->ground_truth.object);
+  if (!truth || static_cast<int>(*truth) != h.object) return -1;
+  return 1000.0 * engine::pose_error(db->objects[*truth].model.fine_points,
+                                     s->ground_truth.T_world_object[static_cast<std::size_t>(step)],
+                                     h.T_world_object);
+}
+
+}  // namespace
+
+void draw_hypotheses_panel(PanelContext& ctx) {
+  auto& state = ctx.ui.panel_state<HypothesesPanelState>("hypotheses");
+  const auto& snap = ctx.model.current();
+  if (!snap) {
+    ImGui::TextDisabled(ctx.model.database() ? "step not computed yet" : "no results: open a database");
+    return;
+  }
+  ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8);
+  ImGui::SliderInt("top k", &state.k, 1, 100);
+  ImGui::SameLine();
+  ImGui::TextDisabled("%zu hypotheses at step %d%s", snap->hypotheses.size(), snap->step,
+                      snap->from_cache ? " (cached)" : "");
+  if (snap->metrics) {
+    ImGui::SameLine();
+    if (snap->metrics->true_rank >= 0)
+      ImGui::Text("  true object rank %d", snap->metrics->true_rank + 1);
+    else
+      ImGui::Text("  true object not in the list");
+  }
+  if (snap->hypotheses.empty()) {
+    ImGui::TextDisabled("no hypotheses at this step");
+    return;
+  }
+  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders | ImGuiTableFlags_ScrollY |
+                                ImGuiTableFlags_Resizable | ImGuiTableFlags_SizingFixedFit;
+  if (!ImGui::BeginTable("##hypotheses", 11, flags)) return;
+  ImGui::TableSetupScrollFreeze(0, 1);
+  const char* headers[] = {"#",   "object", "weight",  "wt_cont",     "wt_free",          "origin",
+                           "age", "ICP mm", "ICP deg", "pose err mm", "weight over steps"};
+  for (const char* h : headers)
+    ImGui::TableSetupColumn(h,
+                            std::string(h) == "weight over steps" ? ImGuiTableColumnFlags_WidthStretch : 0);
+  ImGui::TableHeadersRow();
+  const std::size_t rows = std::min<std::size_t>(snap->hypotheses.size(), static_cast<std::size_t>(state.k));
+  const std::int64_t truth_rank = snap->metrics ? snap->metrics->true_rank : -1;
+  for (std::size_t i = 0; i < rows; ++i) {
+    const auto& tracked = snap->hypotheses[i];
+    const auto& h = tracked.hypothesis;
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    char rank[32];
+    std::snprintf(rank, sizeof(rank), "%zu", i + 1);
+    const bool selected = h.id == ctx.model.selected_id();
+    ImGui::PushID(static_cast<int>(i));
+    if (ImGui::Selectable(rank, selected, ImGuiSelectableFlags_SpanAllColumns))
+      ctx.model.select_hypothesis(selected ? -1 : h.id);
+    ImGui::PopID();
+    ImGui::TableNextColumn();
+    const std::string& name = i < snap->object_names.size() ? snap->object_names[i] : std::string("?");
+    if (static_cast<std::int64_t>(i) == truth_rank)
+      ImGui::TextColored(ImVec4(0.4f, 0.9f, 0.45f, 1.0f), "%s", name.c_str());
+    else
+      ImGui::TextUnformatted(name.c_str());
+    ImGui::TableNextColumn();
+    ImGui::Text("%.3g", h.evaluation.weight);
+    ImGui::TableNextColumn();
+    ImGui::Text("%.3g", h.evaluation.wt_cont);
+    ImGui::TableNextColumn();
+    ImGui::Text("%.3g", h.evaluation.wt_free);
+    ImGui::TableNextColumn();
+    ImGui::TextUnformatted(recognition::to_string(h.origin));
+    ImGui::TableNextColumn();
+    ImGui::Text("%d", h.origin_step >= 0 ? snap->step - h.origin_step : 0);
+    const geometry::Pose correction =
+        tracked.history.empty() ? geometry::Pose::Identity() : tracked.history.back().icp_correction;
+    ImGui::TableNextColumn();
+    ImGui::Text("%.2f", 1000.0 * correction.translation().norm());
+    ImGui::TableNextColumn();
+    ImGui::Text("%.2f", Eigen::AngleAxisd(correction.rotation()).angle() * 180.0 / M_PI);
+    ImGui::TableNextColumn();
+    const double error = pose_error_mm(ctx.model, h, snap->step);
+    if (error >= 0)
+      ImGui::Text("%.1f", error);
+    else
+      ImGui::TextDisabled("-");
+    ImGui::TableNextColumn();
+    std::vector<float> weights;
+    for (const auto& record : tracked.history) weights.push_back(static_cast<float>(record.weight));
+    if (weights.size() >= 2)
+      ImGui::PlotLines("##spark", weights.data(), static_cast<int>(weights.size()), 0, nullptr, 0.0f, FLT_MAX,
+                       ImVec2(std::max(ImGui::GetContentRegionAvail().x, 1.0f), ImGui::GetTextLineHeight()));
+  }
+  ImGui::EndTable();
+}
+
+}  // namespace haptoscope::widgets

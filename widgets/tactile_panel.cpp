@@ -1,0 +1,148 @@
+// Tactile Images panel: each sensor's image of the current step as a heatmap of foam compression in
+// mm (Eq 3.1: compression = z_max e_j / e_max on the rising part), a colour bar with the
+// contact-threshold level, in-contact sensels outlined, and a hover readout (signal, height z*_j,
+// contact state). Pads not used for contact (underwater preset) are marked.
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "core/sensor/sensor_model.hpp"
+#include "widgets/colormap.hpp"
+#include "widgets/panel.hpp"
+
+namespace haptoscope::widgets {
+
+namespace {
+
+ImU32 to_imgui(const Rgb& c) { return IM_COL32(c[0], c[1], c[2], 255); }
+
+struct SenselReading {
+  double signal = 0.0;       // calibrated e_j
+  double compression = 0.0;  // m, clamped to the foam thickness
+  double height = 0.0;       // z*_j (Eq 3.1), m
+  bool contact = false;      // e_j > contact_threshold * e_max
+};
+
+SenselReading read_sensel(const sensor::SensorLayout& layout, const sensor::TactileImage& image, int j,
+                          double contact_threshold) {
+  SenselReading r;
+  r.signal = sensor::calibrated_signal(layout, image, j);
+  const double share = std::clamp(r.signal / layout.e_max, 0.0, 1.0);
+  r.compression = layout.foam_thickness * share;
+  r.height = layout.foam_thickness * (layout.e_max - r.signal) / layout.e_max;  // Eq 3.1
+  r.contact = r.signal > contact_threshold * layout.e_max;
+  return r;
+}
+
+// The colour bar: 0 .. foam thickness in mm, with the contact threshold as a white line.
+void draw_colour_bar(double foam_mm, double threshold_mm, float width) {
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  const float h = ImGui::GetFontSize() * 0.8f;
+  constexpr int kSegments = 48;
+  for (int i = 0; i < kSegments; ++i) {
+    const float x0 = p.x + width * i / kSegments, x1 = p.x + width * (i + 1) / kSegments;
+    dl->AddRectFilled(ImVec2(x0, p.y), ImVec2(x1 + 1, p.y + h), to_imgui(viridis((i + 0.5) / kSegments)));
+  }
+  const float tx = p.x + static_cast<float>(width * threshold_mm / foam_mm);
+  dl->AddLine(ImVec2(tx, p.y - 2), ImVec2(tx, p.y + h + 2), IM_COL32(255, 255, 255, 255), 2.0f);
+  ImGui::Dummy(ImVec2(width, h));
+  ImGui::Text("0 mm");
+  ImGui::SameLine();
+  char label[96];
+  std::snprintf(label, sizeof(label), "compression (mm); white: contact threshold %.2f mm", threshold_mm);
+  const float label_w = ImGui::CalcTextSize(label).x;
+  ImGui::SetCursorScreenPos(
+      ImVec2(p.x + std::max(0.0f, (width - label_w) * 0.5f), ImGui::GetCursorScreenPos().y));
+  ImGui::TextUnformatted(label);
+  ImGui::SameLine();
+  char right[32];
+  std::snprintf(right, sizeof(right), "%.1f mm", foam_mm);
+  ImGui::SetCursorScreenPos(
+      ImVec2(p.x + width - ImGui::CalcTextSize(right).x, ImGui::GetCursorScreenPos().y));
+  ImGui::TextUnformatted(right);
+}
+
+// One pad's heatmap; returns true when the mouse is over a sensel (readout filled in).
+void draw_heatmap(const sensor::SensorLayout& layout, const sensor::TactileImage& image,
+                  double contact_threshold, float cell, float scale) {
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  const float w = cell * layout.cols, h = cell * layout.rows;
+  ImGui::InvisibleButton(("##pad" + std::to_string(layout.id)).c_str(),
+                         ImVec2(std::max(1.0f, w), std::max(1.0f, h)));
+  const bool hovered = ImGui::IsItemHovered();
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  const int n = layout.rows * layout.cols;
+  for (int j = 0; j < n && j < static_cast<int>(image.signals.size()); ++j) {
+    const int row = j / layout.cols, col = j % layout.cols;
+    const SenselReading r = read_sensel(layout, image, j, contact_threshold);
+    const ImVec2 a(p.x + col * cell, p.y + row * cell), b(a.x + cell, a.y + cell);
+    dl->AddRectFilled(a, b, to_imgui(viridis(r.compression / layout.foam_thickness)));
+    if (r.contact)
+      dl->AddRect(ImVec2(a.x + 1, a.y + 1), ImVec2(b.x - 1, b.y - 1), IM_COL32(255, 255, 255, 255), 0.0f, 0,
+                  std::max(1.0f, scale));
+    if (hovered && mouse.x >= a.x && mouse.x < b.x && mouse.y >= a.y && mouse.y < b.y) {
+      ImGui::SetTooltip(
+          "%s sensel %d (row %d, col %d)\nsignal e = %.3f (e_max %.2f)\ncompression %.2f mm, height "
+          "z* = %.2f mm (Eq 3.1)\n%s",
+          layout.name.c_str(), j, row, col, r.signal, layout.e_max, 1000.0 * r.compression, 1000.0 * r.height,
+          r.contact ? "in contact" : "no contact");
+      dl->AddRect(a, b, IM_COL32(255, 80, 60, 255), 0.0f, 0, 2.0f * scale);
+    }
+  }
+  dl->AddRect(p, ImVec2(p.x + w, p.y + h), IM_COL32(90, 90, 90, 255));
+}
+
+}  // namespace
+
+void draw_tactile_panel(PanelContext& ctx) {
+  const session::Session* s = ctx.model.session();
+  if (!s || s->steps.empty()) {
+    ImGui::TextDisabled("no session open");
+    return;
+  }
+  const session::Step& step =
+      s->steps[static_cast<std::size_t>(std::clamp(ctx.model.step(), 0, ctx.model.steps() - 1))];
+  const double threshold = ctx.model.params().contact_threshold;
+  double foam_mm = 4.0;
+  if (!s->sensors.empty()) foam_mm = 1000.0 * s->sensors.front().foam_thickness;
+  const float avail = ImGui::GetContentRegionAvail().x;
+  draw_colour_bar(foam_mm, threshold * foam_mm, std::max(1.0f, avail));
+  ImGui::Text("step %d: %s, %zu images%s", step.index, step.action.c_str(), step.images.size(),
+              step.valid ? "" : " (invalid step)");
+  ImGui::Separator();
+
+  // Cells sized so that the pads fill the width: as many pads per row as fit at >= 6 px cells.
+  int max_cols = 1, max_rows = 1;
+  for (const auto& l : s->sensors) {
+    max_cols = std::max(max_cols, l.cols);
+    max_rows = std::max(max_rows, l.rows);
+  }
+  const float spacing = ImGui::GetStyle().ItemSpacing.x;
+  const int per_row = std::clamp(static_cast<int>(step.images.size()), 1, 6);
+  float cell = (avail - spacing * per_row) / static_cast<float>(per_row * max_cols);
+  const float avail_h = ImGui::GetContentRegionAvail().y;
+  const int rows_of_pads = (static_cast<int>(step.images.size()) + per_row - 1) / per_row;
+  if (rows_of_pads > 0)
+    cell = std::min(cell, (avail_h / rows_of_pads - ImGui::GetTextLineHeightWithSpacing() * 1.5f) / max_rows);
+  cell = std::max(cell, 2.0f);
+
+  int shown = 0;
+  for (const auto& image : step.images) {
+    const sensor::SensorLayout* layout = nullptr;
+    for (const auto& l : s->sensors)
+      if (l.id == image.sensor_id) layout = &l;
+    if (!layout) continue;
+    if (shown % per_row != 0) ImGui::SameLine();
+    ImGui::BeginGroup();
+    ImGui::Text("%s%s", layout->name.c_str(), layout->used_for_contact ? "" : " (free space only)");
+    draw_heatmap(*layout, image, threshold, cell, ctx.ui.scale);
+    ImGui::EndGroup();
+    ++shown;
+  }
+}
+
+}  // namespace haptoscope::widgets
