@@ -249,10 +249,7 @@ Result<std::vector<Edit>> edits_from(const ParsedArgs& a, const session::Session
     object_used = object_used || object.has_value();
   }
   if (object && !object_used) {
-    annotation::Edit e = annotation::set_ground_truth(object, 0, geometry::Pose::Identity(), false, 0);
-    e.changes.resize(1);  // the object only
-    e.description = "set ground-truth object " + *object;
-    edits.push_back(e);
+    edits.push_back(annotation::set_ground_truth_object(object));
   }
   if (auto v = a.get("accept-hypothesis")) {
     const std::size_t colon = v->find(':');
