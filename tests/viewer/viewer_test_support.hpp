@@ -66,7 +66,14 @@ inline const fs::path& data_dir() {
     fs::create_directories(d);
     const int lock = ::open((d / "lock").c_str(), O_CREAT | O_RDWR, 0644);
     ::flock(lock, LOCK_EX);
-    if (!fs::exists(d / "ready")) {
+    // Made again when the renderer was rebuilt (parameters, methods or the format may have changed).
+    const std::string stamp =
+        std::to_string(fs::last_write_time(HAPTOSCOPE_RENDER_EXE).time_since_epoch().count());
+    std::string ready;
+    if (std::ifstream in(d / "ready"); in) std::getline(in, ready);
+    if (ready != stamp) {
+      fs::remove(d / "box.hsession");
+      fs::remove(d / "objects.hdb");
       fs::create_directories(d / "meshes");
       write_box_obj(d / "meshes" / "box.obj", 0.03, 0.02, 0.015);
       write_box_obj(d / "meshes" / "slab.obj", 0.04, 0.04, 0.005);
@@ -84,7 +91,7 @@ inline const fs::path& data_dir() {
                           " --step 0 --panel scene --size 64x64 --out " + (d / "warmup.png").string());
       EXPECT_EQ(first.exit_code, 0) << first.output;
       if (rec.exit_code == 0 && db.exit_code == 0 && first.exit_code == 0)
-        std::ofstream(d / "ready") << "ok\n";
+        std::ofstream(d / "ready") << stamp << "\n";
     }
     ::flock(lock, LOCK_UN);
     ::close(lock);
