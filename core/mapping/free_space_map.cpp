@@ -140,16 +140,22 @@ geometry::Cloud FreeSpaceMap::free_space_cloud(const Box& box) const {
   const octomap::OcTree& tree = impl_->tree;
   const double res = tree.getResolution();
   const int m = impl_->cells_per_cube;
+  const double rf = m * res;
 
-  // Finest cells whose centre (i + 0.5) res lies in B.
+  // Cubes whose centre (c + 0.5) res_free lies in B, and the finest cells they span.
+  Cell cube_lo{};
+  Cell cube_hi{};
   Cell lo{};
   Cell hi{};
+  const int max_cube = kMaxVal / m - 1;  // whole cubes inside the octree's key range
   for (int a = 0; a < 3; ++a) {
-    const double l = std::ceil(box.min()[a] / res - 0.5);
-    const double h = std::floor(box.max()[a] / res - 0.5);
-    lo[a] = static_cast<int>(std::clamp(l, -double(kMaxVal), double(kMaxVal - 1)));
-    hi[a] = static_cast<int>(std::clamp(h, -double(kMaxVal), double(kMaxVal - 1)));
-    if (lo[a] > hi[a]) return out;
+    const double l = std::ceil(box.min()[a] / rf - 0.5);
+    const double h = std::floor(box.max()[a] / rf - 0.5);
+    cube_lo[a] = static_cast<int>(std::clamp(l, -double(max_cube), double(max_cube)));
+    cube_hi[a] = static_cast<int>(std::clamp(h, -double(max_cube), double(max_cube)));
+    if (l > h || cube_lo[a] > cube_hi[a]) return out;
+    lo[a] = cube_lo[a] * m;
+    hi[a] = cube_hi[a] * m + m - 1;
   }
   const auto to_key = [](const Cell& c) {
     return octomap::OcTreeKey(static_cast<octomap::key_type>(c[0] + kMaxVal),
@@ -157,12 +163,10 @@ geometry::Cloud FreeSpaceMap::free_space_cloud(const Box& box) const {
                               static_cast<octomap::key_type>(c[2] + kMaxVal));
   };
 
-  // Per res_free cube: the free cell nearest to the cube centre (squared distance in half cells).
-  struct Best {
-    long long d2;
-    Cell cell;
-  };
-  std::unordered_map<Cell, Best, CellHash> best;
+  // Per cube: how many of its m^3 finest cells are known free. Leaves do not overlap, so a cube is
+  // wholly free exactly when the free leaves cover all of its cells (an occupied or unknown cell is
+  // simply not counted).
+  std::unordered_map<Cell, long long, CellHash> free_cells;
   for (auto it = tree.begin_leafs_bbx(to_key(lo), to_key(hi)), end = tree.end_leafs_bbx(); it != end; ++it) {
     if (tree.isNodeOccupied(*it)) continue;
     const int size = 1 << (kTreeDepth - static_cast<int>(it.getDepth()));  // leaf side in cells
@@ -187,31 +191,21 @@ geometry::Cloud FreeSpaceMap::free_space_cloud(const Box& box) const {
       for (int cy = c0[1]; cy <= c1[1]; ++cy)
         for (int cz = c0[2]; cz <= c1[2]; ++cz) {
           const Cell cube{cx, cy, cz};
-          Cell pick{};
-          long long d2 = 0;
-          for (int a = 0; a < 3; ++a) {
-            // Nearest cell of (leaf ∩ B ∩ cube) to the cube centre: clamp per axis (the lower of two
-            // equidistant cells first), which is also the lowest index among the nearest.
-            const int target = cube[a] * m + (m - 1) / 2;
-            pick[a] = std::clamp(target, std::max(leaf_lo[a], cube[a] * m),
-                                 std::min(leaf_hi[a], cube[a] * m + m - 1));
-            const long long d = 2LL * pick[a] + 1 - (2LL * cube[a] * m + m);
-            d2 += d * d;
-          }
-          auto [slot, inserted] = best.try_emplace(cube, Best{d2, pick});
-          if (!inserted && (d2 < slot->second.d2 || (d2 == slot->second.d2 && pick < slot->second.cell)))
-            slot->second = Best{d2, pick};
+          long long cells = 1;
+          for (int a = 0; a < 3; ++a)
+            cells *= std::min(leaf_hi[a], cube[a] * m + m - 1) - std::max(leaf_lo[a], cube[a] * m) + 1;
+          free_cells[cube] += cells;
         }
   }
 
-  std::vector<std::pair<Cell, Cell>> cubes;
-  cubes.reserve(best.size());
-  for (const auto& [cube, b] : best) cubes.emplace_back(cube, b.cell);
+  const long long whole = static_cast<long long>(m) * m * m;
+  std::vector<Cell> cubes;
+  for (const auto& [cube, n] : free_cells)
+    if (n == whole) cubes.push_back(cube);
   std::sort(cubes.begin(), cubes.end());
   out.reserve(cubes.size());
-  // Eq 3.4: one point per res_free cube of B, at a free cell's centre.
-  for (const auto& [cube, cell] : cubes)
-    out.emplace_back((cell[0] + 0.5) * res, (cell[1] + 0.5) * res, (cell[2] + 0.5) * res);
+  // Eq 3.4: one point per wholly free res_free cube of B, at the cube centre.
+  for (const Cell& c : cubes) out.emplace_back((c[0] + 0.5) * rf, (c[1] + 0.5) * rf, (c[2] + 0.5) * rf);
   return out;
 }
 

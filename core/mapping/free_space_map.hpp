@@ -49,12 +49,15 @@ class FreeSpaceMap {
 
   // Eq 3.4 box of the cumulative cloud (free_space_box with this map's s_objmax).
   [[nodiscard]] Box box(const geometry::Cloud& contact_cloud) const;
-  // PC_free,t (Eq 3.4): free leaves inside B sampled at res_free. Decision: the cubes form a fixed
-  // world lattice of side res_free aligned with the octree cells (so points do not jitter as the
-  // centroid moves); each cube holding at least one free finest cell whose centre lies in B gives
-  // one point, the centre of the free cell nearest to the cube centre (ties: the lowest cell index,
-  // x then y then z). Every point therefore lies in a free cell inside B; a fully free cube gives a
-  // point next to its centre. Sorted by cube index (x, then y, then z); empty for an empty box.
+  // PC_free,t (Eq 3.4): free leaves inside B sampled at res_free. The cubes form a fixed world
+  // lattice of side res_free aligned with the octree cells (so points do not jitter as the centroid
+  // moves); a cube whose centre lies in B gives one point, at the cube centre, iff it is wholly free:
+  // every finest cell of it known free (no occupied and no unknown cell; cells of the cube outside B
+  // count too). Decision: this is what Eq 5.3's d_thresh = res_free / 2 assumes (a point stands for a
+  // whole free cube, so no observed surface lies within d_thresh of it). The earlier rule (the free
+  // cell nearest the centre of any cube holding one) put points millimetres from the object surface
+  // and made the true pose score below wrong ones (docs/accuracy.md). Sorted by cube index (x, then
+  // y, then z); empty for an empty box.
   [[nodiscard]] geometry::Cloud free_space_cloud(const geometry::Cloud& contact_cloud) const;
   [[nodiscard]] geometry::Cloud free_space_cloud(const Box& box) const;
 

@@ -105,62 +105,93 @@ TEST(FreeSpaceMap, FreeSpaceCloudMatchesABruteForceReference) {
   const Cloud free = map.free_space_cloud(cloud);
   ASSERT_FALSE(free.empty());
 
-  // Every point lies in a free cell (at its centre) inside B, and no two share a res_free cube.
+  // Brute force over every res_free cube whose centre lies in B: it has a point (at its centre)
+  // exactly when all of its m^3 cells are free; no other point exists.
   const double rf = map.res_free();
+  const int m = static_cast<int>(std::lround(rf / kRes));
+  ASSERT_EQ(m, 4);
+  std::set<std::tuple<int, int, int>> expected;
+  std::set<std::tuple<int, int, int>> partly_free;
+  const auto cube_lo = [&](int a) { return static_cast<int>(std::floor(box.min()[a] / rf)) - 1; };
+  const auto cube_hi = [&](int a) { return static_cast<int>(std::floor(box.max()[a] / rf)) + 1; };
+  for (int cx = cube_lo(0); cx <= cube_hi(0); ++cx)
+    for (int cy = cube_lo(1); cy <= cube_hi(1); ++cy)
+      for (int cz = cube_lo(2); cz <= cube_hi(2); ++cz) {
+        const Vec3 centre = (Eigen::Vector3d(cx, cy, cz).array() + 0.5) * rf;
+        if (!box.contains(centre)) continue;
+        int n_free = 0;
+        for (int i = 0; i < m; ++i)
+          for (int j = 0; j < m; ++j)
+            for (int k = 0; k < m; ++k)
+              n_free += map.is_free(centre_of({cx * m + i, cy * m + j, cz * m + k}));
+        if (n_free == m * m * m)
+          expected.emplace(cx, cy, cz);
+        else if (n_free > 0)
+          partly_free.emplace(cx, cy, cz);
+      }
   std::set<std::tuple<int, int, int>> cubes;
   for (const Vec3& p : free) {
     EXPECT_TRUE(box.contains(p));
-    EXPECT_TRUE(map.is_free(p));
-    EXPECT_LT((map.cell_center(p) - p).norm(), 1e-9);
     const auto cube =
         std::make_tuple(static_cast<int>(std::floor(p.x() / rf)), static_cast<int>(std::floor(p.y() / rf)),
                         static_cast<int>(std::floor(p.z() / rf)));
+    const auto [cx, cy, cz] = cube;
+    EXPECT_LT((p - (Eigen::Vector3d(cx, cy, cz).array() + 0.5).matrix() * rf).norm(), 1e-9)
+        << "not the centre";
     EXPECT_TRUE(cubes.insert(cube).second) << "two points in one res_free cube";
   }
-
-  // Brute force over every cell centre in B: the cubes holding a free cell are exactly those with a
-  // point, and a cube whose cells are all free and all in B has its point next to the cube centre.
-  const int m = static_cast<int>(std::lround(rf / kRes));
-  std::set<std::tuple<int, int, int>> expected;
-  const Eigen::Vector3i lo = cell_of(box.min()) - Eigen::Vector3i::Ones();
-  const Eigen::Vector3i hi = cell_of(box.max()) + Eigen::Vector3i::Ones();
-  for (int x = lo.x(); x <= hi.x(); ++x)
-    for (int y = lo.y(); y <= hi.y(); ++y)
-      for (int z = lo.z(); z <= hi.z(); ++z) {
-        const Vec3 c = centre_of({x, y, z});
-        if (!box.contains(c) || !map.is_free(c)) continue;
-        expected.emplace(static_cast<int>(std::floor(c.x() / rf)), static_cast<int>(std::floor(c.y() / rf)),
-                         static_cast<int>(std::floor(c.z() / rf)));
-      }
   EXPECT_EQ(cubes, expected);
+  // The known box [-13, 22] x [-4, 9] x [2, 17] holds whole cubes x -3..4, y -1..1, z 1..3 (one of
+  // them holds the contact); the scattered cells make partly free cubes, which give nothing.
+  EXPECT_EQ(expected.size(), 8u * 3u * 3u - 1u);
+  EXPECT_GT(partly_free.size(), 50u);
+  // The contact's cube (cells 4..7) is partly free: no point in it.
+  EXPECT_EQ(expected.count({1, 1, 1}), 0u);
+  for (const Vec3& p : free) EXPECT_GT((p - contact).cwiseAbs().maxCoeff(), 0.5 * rf - 1e-9);
+}
 
-  int fully_free = 0;
-  for (const auto& [cx, cy, cz] : expected) {
-    bool all = true;
-    for (int i = 0; i < m && all; ++i)
-      for (int j = 0; j < m && all; ++j)
-        for (int k = 0; k < m && all; ++k) {
-          const Vec3 c = centre_of({cx * m + i, cy * m + j, cz * m + k});
-          all = box.contains(c) && map.is_free(c);
-        }
-    if (!all) continue;
-    ++fully_free;
-    const Vec3 cube_centre = (Eigen::Vector3d(cx, cy, cz).array() + 0.5) * rf;
-    const auto n = std::count_if(free.begin(), free.end(), [&](const Vec3& p) {
-      return (p - cube_centre).cwiseAbs().maxCoeff() < 0.5 * rf;
-    });
-    EXPECT_EQ(n, 1);
-    // The chosen cell is one of the 8 cells touching the cube centre, the lowest index one.
-    const auto it = std::find_if(free.begin(), free.end(), [&](const Vec3& p) {
-      return (p - cube_centre).cwiseAbs().maxCoeff() < 0.5 * rf;
-    });
-    ASSERT_NE(it, free.end());
-    EXPECT_LT((*it - (cube_centre - Vec3::Constant(0.5 * kRes))).norm(), 1e-9);
-  }
-  // The known box covers at least cubes fully inside it (x: 4..4*5-1 cells etc.).
-  EXPECT_GE(fully_free, 4 * 2 * 2);
-  // The contact cube still has a point (its other cells are free), but not at the contact cell.
-  for (const Vec3& p : free) EXPECT_GT((p - contact).norm(), 1e-6);
+// A cube with one occupied cell, or one unknown cell, and its other 63 cells free, gives no point;
+// once it is wholly free it gives its centre (analytic: cube (1, 0, -1) -> (0.06, 0.02, -0.02)).
+TEST(FreeSpaceMap, OnlyWhollyFreeCubesGiveAPointAtTheirCentre) {
+  Box box;
+  box.center = Vec3(0.06, 0.02, -0.02);
+  box.size = Vec3(0.03, 0.03, 0.03);  // holds the centre of cube (1, 0, -1) only
+  const Eigen::Vector3i lo(4, 0, -4);
+  const Eigen::Vector3i hi(7, 3, -1);
+  const Vec3 surface = centre_of({6, 2, -3});  // an object-surface cell inside the cube
+
+  FreeSpaceMap occupied;  // 63 cells free, one holding a contact
+  (void)occupied.update({surface}, samples_in_cells(lo, hi));
+  EXPECT_TRUE(occupied.is_occupied(surface));
+  EXPECT_TRUE(occupied.free_space_cloud(box).empty());
+
+  FreeSpaceMap unknown;  // 63 cells free, one never observed
+  session::FreeSpace fs = samples_in_cells(lo, hi);
+  fs.points.erase(
+      std::remove_if(fs.points.begin(), fs.points.end(),
+                     [&](const Eigen::Vector3f& p) { return (p.cast<double>() - surface).norm() < 1e-6; }),
+      fs.points.end());
+  ASSERT_EQ(fs.points.size(), 63u);
+  (void)unknown.update({}, fs);
+  EXPECT_FALSE(unknown.is_known(surface));
+  EXPECT_TRUE(unknown.free_space_cloud(box).empty());
+
+  // The occupied neighbour next door (cell x = 8, outside the cube) does not stop a wholly free cube.
+  FreeSpaceMap whole;
+  (void)whole.update({centre_of({8, 2, -3})}, samples_in_cells(lo, hi));
+  const Cloud free = whole.free_space_cloud(box);
+  ASSERT_EQ(free.size(), 1u);
+  EXPECT_LT((free.front() - Vec3(0.06, 0.02, -0.02)).norm(), 1e-12);
+  // Eq 5.3 consistency: the nearest surface point is at least d_thresh = res_free / 2 away.
+  EXPECT_GE((free.front() - centre_of({8, 2, -3})).norm(), 0.5 * whole.res_free());
+
+  // The lost-and-found cell: marked free later, the occupied map's cube becomes wholly free once
+  // the misses outweigh the hit (0.7 hit = +0.85 log-odds, 0.4 miss = -0.41 each: three misses).
+  session::FreeSpace again;
+  again.points = {surface.cast<float>()};
+  for (int i = 0; i < 3; ++i) (void)occupied.update({}, again);
+  EXPECT_TRUE(occupied.is_free(surface));
+  EXPECT_EQ(occupied.free_space_cloud(box).size(), 1u);
 }
 
 TEST(FreeSpaceMap, FreeSpaceCloudIsEmptyWithoutContactsAndClipsToTheBox) {
@@ -173,10 +204,12 @@ TEST(FreeSpaceMap, FreeSpaceCloudIsEmptyWithoutContactsAndClipsToTheBox) {
   const Cloud free = map.free_space_cloud(box);
   ASSERT_FALSE(free.empty());
   for (const Vec3& p : free) EXPECT_TRUE(box.contains(p));
-  // Cubes along x: [0.04, 0.08) (cells 5..7 in B), [0.08, 0.12), [0.12, 0.16) (cells 12..14).
-  EXPECT_EQ(free.size(), 3u);
-  EXPECT_NEAR(free.front().x(), 0.055, 1e-9);  // nearest cell in B to the cube centre 0.06
-  EXPECT_NEAR(free.back().x(), 0.135, 1e-9);
+  // Cubes whose centre is in B: x centres 0.06, 0.10, 0.14 (0.02 and 0.18 are outside), y = z = 0.02;
+  // each is wholly free (cells 4..15 along x, 0..3 along y and z), including cells outside B.
+  ASSERT_EQ(free.size(), 3u);
+  EXPECT_LT((free[0] - Vec3(0.06, 0.02, 0.02)).norm(), 1e-12);
+  EXPECT_LT((free[1] - Vec3(0.10, 0.02, 0.02)).norm(), 1e-12);
+  EXPECT_LT((free[2] - Vec3(0.14, 0.02, 0.02)).norm(), 1e-12);
 }
 
 TEST(FreeSpaceMap, PrunedLeavesGiveTheSameCloud) {
@@ -205,6 +238,9 @@ TEST(FreeSpaceMap, Deterministic) {
   session::FreeSpace fs;
   Cloud contacts;
   for (int i = 0; i < 2000; ++i) fs.points.emplace_back(u(rng), u(rng), u(rng));
+  // A wholly free block so the cloud is not empty (scattered samples leave no cube wholly free).
+  const session::FreeSpace block = samples_in_cells({-8, -8, -8}, {7, 7, 7});
+  fs.points.insert(fs.points.end(), block.points.begin(), block.points.end());
   for (int i = 0; i < 200; ++i) {
     fs.ray_origins.emplace_back(u(rng), u(rng), u(rng));
     fs.ray_ends.emplace_back(u(rng), u(rng), u(rng));

@@ -85,7 +85,8 @@ void expect_consistent(const session::Session& s, double free_tolerance, double 
   ASSERT_EQ(maps.size(), 5u);
   const StepMaps& last = maps.back();
   ASSERT_GT(last.cumulative_cloud.size(), 20u);
-  ASSERT_GT(last.free_space_cloud.size(), 10u);
+  // Only wholly free res_free cubes give a point: after 5 steps a few (2-3 here) of the 4 cm cubes.
+  ASSERT_GE(last.free_space_cloud.size(), 2u);
   const Pose T_object_world = s.ground_truth.T_world_object.back().inverse();  // static object
 
   std::vector<double> contact;
@@ -98,9 +99,11 @@ void expect_consistent(const session::Session& s, double free_tolerance, double 
     int near_object = 0;
     for (const Vec3& p : m.free_space_cloud) {
       const double d = signed_distance(T_object_world * p);
-      EXPECT_GT(d, -free_tolerance) << "step " << m.step << ": free-space point " << p.transpose()
-                                    << " inside";
-      near_object += d < 0.03 ? 1 : 0;
+      // A point stands for a wholly free res_free cube at its centre (Eq 5.3's d_thresh =
+      // res_free / 2): the surface may cut into its free cells by at most free_tolerance.
+      EXPECT_GT(d, 0.5 * MappingParams{}.res_free - free_tolerance)
+          << "step " << m.step << ": free-space point " << p.transpose() << " within d_thresh of the surface";
+      near_object += d < 0.05 ? 1 : 0;
     }
     if (m.step == 4) {
       EXPECT_GT(near_object, 0) << "no free space near the object: the check would be vacuous";

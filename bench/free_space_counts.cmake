@@ -1,0 +1,1 @@
+haptoscope_bench(free_space_counts DEPS haptoscope_mapping haptoscope_session)
