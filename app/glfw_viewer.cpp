@@ -3,12 +3,17 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
+#include <spawn.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 
+#include "widgets/figure_recipe.hpp"
 #include "widgets/imgui_renderer.hpp"
+#include "widgets/panel.hpp"
 #include "widgets/viewer_frame.hpp"
 #include "widgets/viewer_model.hpp"
 #include "widgets/viewer_ui.hpp"
@@ -33,6 +38,57 @@ std::string layout_file() {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   return ec ? std::string() : (dir / "imgui.ini").string();
+}
+
+std::filesystem::path self_directory() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::path(".") : exe.parent_path();
+}
+
+// Ctrl+E: the current view as a recipe in ./haptoscope-figures/, re-rendered offscreen by
+// haptoscope-render in a child process (the GUI does not wait), so the PNG is the one
+// `haptoscope figure RECIPE.json` gives.
+void export_figure(widgets::ViewerModel& model, widgets::ViewerUi& ui, GLFWwindow* window) {
+  if (!model.session() || !model.database()) {
+    model.log().error("export: open a session and a database first");
+    return;
+  }
+  widgets::FigureRecipe r;
+  r.session_path = std::filesystem::absolute(model.session_path()).string();
+  r.session_hash = widgets::session_content_hash(*model.session());
+  r.database_path = std::filesystem::absolute(model.database_path()).string();
+  r.database_hash = model.database()->info.content_hash;
+  r.method = model.method();
+  r.params = model.params();
+  r.step = model.step();
+  glfwGetWindowSize(window, &r.width, &r.height);
+  r.selected_id = model.selected_id();
+  widgets::PanelContext ctx{model, ui};
+  for (const auto& p : widgets::panels())
+    if (p.save_settings) r.panel_settings[p.name] = p.save_settings(ctx);
+  std::error_code ec;
+  std::filesystem::create_directories("haptoscope-figures", ec);
+  char name[64];
+  std::snprintf(name, sizeof(name), "figure-step%d-%lld.json", r.step,
+                static_cast<long long>(std::time(nullptr)));
+  const std::string recipe = (std::filesystem::absolute("haptoscope-figures") / name).string();
+  if (Status s = widgets::save_recipe(r, recipe); !s) {
+    model.log().error("export: " + s.error().message);
+    return;
+  }
+  const std::string renderer = (self_directory() / "haptoscope-render").string();
+  std::vector<std::string> args = {renderer, "figure", recipe};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, renderer.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
+    model.log().error("export: cannot run " + renderer);
+    return;
+  }
+  model.log().info("export: rendering " + std::filesystem::path(recipe).replace_extension(".png").string() +
+                   " offscreen (recipe " + recipe + ")");
 }
 
 }  // namespace
@@ -66,6 +122,7 @@ Status run_glfw_viewer(const ViewOptions& options) {
     auto ui = std::make_unique<widgets::ViewerUi>();  // holds GL resources: destroyed before the context
     if (!options.database_path.empty()) (void)model->open_database(options.database_path);
     if (!options.session_path.empty()) (void)model->open_session(options.session_path);
+    ui->export_figure = [&] { export_figure(*model, *ui, window); };
     bool quit = false;
     while (!quit && !glfwWindowShouldClose(window)) {
       // Wake at least every 50 ms so that engine results and playback show without input events.
@@ -77,6 +134,8 @@ Status run_glfw_viewer(const ViewOptions& options) {
       glfwGetFramebufferSize(window, &fb_w, &fb_h);
       widgets::end_imgui_frame(fb_w, fb_h);
       glfwSwapBuffers(window);
+      while (waitpid(-1, nullptr, WNOHANG) > 0) {  // reap finished exports
+      }
     }
     ui.reset();
     model.reset();

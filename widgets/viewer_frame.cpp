@@ -15,6 +15,7 @@ namespace {
 
 // Letter keys use the GLFW key codes (ASCII capitals), which the headless provider mirrors.
 constexpr int kKeyO = 'O';
+constexpr int kKeyE = 'E';
 
 bool pressed(ImGuiKey key, bool repeat = true) {
   return ImGui::IsKeyPressed(ImGui::GetKeyIndex(key), repeat);
@@ -58,6 +59,7 @@ FrameResult draw_menu(ViewerModel& model, ViewerUi& ui, float& menu_height) {
   static OpenDialog dialog;  // GUI thread only
   bool open_popup = false;
   const bool ctrl = ImGui::GetIO().KeyCtrl;
+  if (ctrl && ImGui::IsKeyPressed(kKeyE, false) && ui.export_figure) ui.export_figure();
   if (ctrl && ImGui::IsKeyPressed(kKeyO, false)) {
     dialog = {true, model.session_path()};
     open_popup = true;
@@ -73,6 +75,7 @@ FrameResult draw_menu(ViewerModel& model, ViewerUi& ui, float& menu_height) {
         dialog = {false, model.database_path()};
         open_popup = true;
       }
+      if (ui.export_figure && ImGui::MenuItem("Export figure", "Ctrl+E")) ui.export_figure();
       ImGui::Separator();
       if (ImGui::MenuItem("Quit")) result.quit = true;
       ImGui::EndMenu();

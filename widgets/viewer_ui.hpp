@@ -3,6 +3,7 @@
 // next to the ViewerModel. Each panel keeps its own state struct here, created on first use:
 //   auto& s = ui.panel_state<ScenePanelState>("scene");
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -18,7 +19,10 @@ struct ViewerUi {
   bool loop = false;          // playback restarts at step 0 after the last step
   double play_steps_per_second = 2.0;
   double play_accumulator = 0.0;
-  std::map<std::string, bool> open;  // panel name -> window open
+  std::map<std::string, bool> open;
+  // Ctrl+E / File > Export figure: set by the interactive provider (writes a recipe and re-renders it
+  // offscreen with the headless renderer); empty: export is not offered.
+  std::function<void()> export_figure;  // panel name -> window open
 
   template <class T>
   T& panel_state(const std::string& name) {
