@@ -16,13 +16,9 @@ const std::array kPanels = {
     PanelInfo{"parameters", "Parameters", slot::bottom_center, draw_parameters_panel},
     PanelInfo{"session", "Session info", slot::bottom_right, draw_session_panel},
     PanelInfo{"log", "Log", slot::bottom_right, draw_log_panel},
-    PanelInfo{"annotations", "Annotations", {0.72f, 0.0f, 0.28f, 1.0f}, draw_annotation_panel},
-    PanelInfo{"ab_compare",
-              "A/B comparison",
-              {0.0f, 0.5f, 0.72f, 0.5f},
-              draw_ab_compare_panel,
-              save_ab_compare_settings,
-              load_ab_compare_settings},
+    PanelInfo{"annotations", "Annotations", slot::right, draw_annotation_panel},
+    PanelInfo{"ab_compare", "A/B comparison", slot::bottom_left, draw_ab_compare_panel,
+              save_ab_compare_settings, load_ab_compare_settings},
 };
 }  // namespace
 
