@@ -7,5 +7,8 @@ add_executable(haptoscope-render
 # libOSMesa must come before libGL so that the gl* entry points resolve to OSMesa's.
 target_link_libraries(haptoscope-render PRIVATE PkgConfig::OSMESA haptoscope_widgets haptoscope_core
   nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
-set_target_properties(haptoscope-render PROPERTIES ENABLE_EXPORTS ON)  # glewInit, glXGetProcAddressARB visible to VTK
+# ENABLE_EXPORTS: glewInit, glXGetProcAddressARB visible to VTK. Next to haptoscope, which finds and
+# execs it for `render`, `figure` and the viewer's export.
+set_target_properties(haptoscope-render PROPERTIES ENABLE_EXPORTS ON RUNTIME_OUTPUT_DIRECTORY
+                                                   "${CMAKE_CURRENT_BINARY_DIR}/..")
 haptoscope_warnings(haptoscope-render)
