@@ -2,7 +2,8 @@
 // (40 steps): per-step cost of the incremental mapper (fusion, OctoMap update, Eq 3.4 free-space
 // cloud), printed per stage, and in the same run a brute-force baseline: a std::unordered_set voxel
 // hash of free / occupied cells (free = seen free, never occupied) with the free-space cloud made by
-// visiting every cell of B. Figures are printed; nothing is asserted.
+// visiting every cell of every res_free cube of B (wholly free cubes give their centre). Figures
+// are printed; nothing is asserted.
 
 #include <benchmark/benchmark.h>
 
@@ -12,7 +13,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <map>
 #include <unordered_set>
 #include <vector>
 
@@ -76,32 +76,22 @@ class VoxelHashFreeSpace {
       }
     }
   }
+  // Every res_free cube whose centre lies in B and whose m^3 cells are all free: its centre.
   [[nodiscard]] Cloud free_space_cloud(const Box& box, int m) const {
-    std::map<Cell, std::pair<long long, Cell>> best;
-    const Cell lo{static_cast<int>(std::ceil(box.min().x() / res_ - 0.5)),
-                  static_cast<int>(std::ceil(box.min().y() / res_ - 0.5)),
-                  static_cast<int>(std::ceil(box.min().z() / res_ - 0.5))};
-    const Cell hi{static_cast<int>(std::floor(box.max().x() / res_ - 0.5)),
-                  static_cast<int>(std::floor(box.max().y() / res_ - 0.5)),
-                  static_cast<int>(std::floor(box.max().z() / res_ - 0.5))};
-    const auto fdiv = [](int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
-    for (int x = lo[0]; x <= hi[0]; ++x)
-      for (int y = lo[1]; y <= hi[1]; ++y)
-        for (int z = lo[2]; z <= hi[2]; ++z) {
-          const Cell c{x, y, z};
-          if (!free_.contains(c)) continue;
-          const Cell cube{fdiv(x, m), fdiv(y, m), fdiv(z, m)};
-          long long d2 = 0;
-          for (int a = 0; a < 3; ++a) {
-            const long long d = 2LL * c[a] + 1 - (2LL * cube[a] * m + m);
-            d2 += d * d;
-          }
-          auto [it, inserted] = best.try_emplace(cube, d2, c);
-          if (!inserted && d2 < it->second.first) it->second = {d2, c};
-        }
+    const double rf = m * res_;
     Cloud out;
-    for (const auto& [cube, b] : best)
-      out.emplace_back((b.second[0] + 0.5) * res_, (b.second[1] + 0.5) * res_, (b.second[2] + 0.5) * res_);
+    const auto lo = [&](int a) { return static_cast<int>(std::ceil(box.min()[a] / rf - 0.5)); };
+    const auto hi = [&](int a) { return static_cast<int>(std::floor(box.max()[a] / rf - 0.5)); };
+    for (int cx = lo(0); cx <= hi(0); ++cx)
+      for (int cy = lo(1); cy <= hi(1); ++cy)
+        for (int cz = lo(2); cz <= hi(2); ++cz) {
+          bool all = true;
+          for (int i = 0; i < m && all; ++i)
+            for (int j = 0; j < m && all; ++j)
+              for (int k = 0; k < m && all; ++k)
+                all = free_.contains(Cell{cx * m + i, cy * m + j, cz * m + k});
+          if (all) out.emplace_back((cx + 0.5) * rf, (cy + 0.5) * rf, (cz + 0.5) * rf);
+        }
     return out;
   }
 

@@ -9,10 +9,13 @@
 // error would sit near its 40 mm bound, far above the 5 mm ceiling. The objects have no rotational
 // symmetry, so a correct recognition has one right pose.
 //
-// Known limitation (docs/accuracy.md): with free space (the default) the same sessions are recognised
-// at chance level, because the free-space cloud holds points within d_thresh of the true surface that
-// penalise the true pose (Eq 5.3). The check therefore runs BRICPSF with --no-free-space, which is
-// the contact-only pipeline (features, Batch RANSAC, ICP, Eq 4.1/4.2 evaluation, BRICPSF state).
+// Both pipelines run: BRICPSF with free space (the default, Eq 5.1-5.4) and with --no-free-space
+// (contact only: features, Batch RANSAC, ICP, Eq 4.1/4.2 evaluation, BRICPSF state). Each must meet
+// the floor and the ceiling, and free space must not lower the number of correct runs. This used to
+// fail with free space (2 of 6 correct, docs/accuracy.md): PC_free took the free OctoMap cell nearest
+// each res_free cube's centre, which could sit millimetres from the true surface and penalise the
+// true pose (Eq 5.3, d_thresh = res_free / 2). Now only wholly free cubes give a point, at their
+// centre (core/mapping/free_space_map.hpp), and both pipelines find 6 of 6.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -77,18 +80,29 @@ TEST(CliAccuracy, SmallDatabaseFloorAndPoseCeiling) {
       sessions += ' ';
       sessions += out.string();
     }
-  r = haptoscope::cli_test::run_haptoscope_apart("eval --db " + (dir / "objects.hdb").string() + " " +
-                                                     sessions + " --method bricpsf --no-free-space --json",
-                                                 dir);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.output, nullptr, false);
-  ASSERT_TRUE(j.is_object()) << r.output;
-  ASSERT_EQ(j["runs"], 6);
-  ASSERT_EQ(j["per_step"].size(), static_cast<std::size_t>(kSteps));
-  const auto& last = j["per_step"][kSteps - 1];
-  EXPECT_GE(last["correct_runs"].get<int>(), 5) << "recognition at chance level (1/3): " << last.dump();
-  EXPECT_LE(last["pose_error_m"].get<double>(), 0.005) << "pose error of the correct runs: " << last.dump();
-  EXPECT_LE(last["orientation_error_rad"].get<double>(), 0.1) << last.dump();
+  // Last-step correct runs of one pipeline, after checking its floor and pose ceiling.
+  const auto evaluate = [&](const std::string& flags) -> int {
+    const auto e =
+        haptoscope::cli_test::run_haptoscope_apart("eval --db " + (dir / "objects.hdb").string() + " " +
+                                                       sessions + " --method bricpsf" + flags + " --json",
+                                                   dir);
+    EXPECT_EQ(e.exit_code, 0) << flags << ": " << e.err;
+    const auto j = nlohmann::json::parse(e.output, nullptr, false);
+    if (!j.is_object() || j["runs"] != 6 || j["per_step"].size() != static_cast<std::size_t>(kSteps)) {
+      ADD_FAILURE() << flags << ": unexpected eval output: " << e.output;
+      return -1;
+    }
+    const auto& last = j["per_step"][kSteps - 1];
+    EXPECT_GE(last["correct_runs"].get<int>(), 5)
+        << flags << ": recognition at chance level (1/3): " << last.dump();
+    EXPECT_LE(last["pose_error_m"].get<double>(), 0.005)
+        << flags << ": pose error of the correct runs: " << last.dump();
+    EXPECT_LE(last["orientation_error_rad"].get<double>(), 0.1) << flags << ": " << last.dump();
+    return last["correct_runs"].get<int>();
+  };
+  const int with_free_space = evaluate("");
+  const int contact_only = evaluate(" --no-free-space");
+  EXPECT_GE(with_free_space, contact_only) << "free space lowers the recognition rate";
   fs::remove_all(dir);
 }
 
