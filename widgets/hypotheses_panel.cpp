@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/engine/metrics.hpp"
+#include "widgets/input_script.hpp"
 #include "widgets/panel.hpp"
 
 namespace haptoscope::widgets {
@@ -83,6 +84,7 @@ void draw_hypotheses_panel(PanelContext& ctx) {
     ImGui::PushID(static_cast<int>(i));
     if (ImGui::Selectable(rank, selected, ImGuiSelectableFlags_SpanAllColumns))
       ctx.model.select_hypothesis(selected ? -1 : h.id);
+    note_item("hypotheses.row." + std::to_string(i + 1));  // 1-based rank, as the # column
     ImGui::PopID();
     ImGui::TableNextColumn();
     const std::string& name = i < snap->object_names.size() ? snap->object_names[i] : std::string("?");
