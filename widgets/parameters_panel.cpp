@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <variant>
 
+#include "widgets/input_script.hpp"
 #include "widgets/panel.hpp"
 
 namespace haptoscope::widgets {
@@ -78,6 +79,7 @@ bool edit_row(const recognition::ParamDescriptor& d, recognition::RecognitionPar
     }
     modified = draft.*(*mb) != defaults.*(*mb);
   }
+  note_item(std::string("parameters.") + d.name);  // the value field
   describe(d, default_text);
   ImGui::PopID();
   ImGui::TableNextColumn();
