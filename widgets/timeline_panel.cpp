@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "widgets/input_script.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/step_events.hpp"
 
@@ -69,6 +70,7 @@ void draw_timeline_panel(PanelContext& ctx) {
   }
   if (ImGui::Button(ui.playing ? "Pause" : "Play ", ImVec2(ImGui::GetFontSize() * 4, 0)))
     ui.playing = !ui.playing;
+  note_item("timeline.play");
   ImGui::SameLine();
   if (ImGui::ArrowButton("##prev", ImGuiDir_Left)) model.set_step(model.step() - 1);
   ImGui::SameLine();
