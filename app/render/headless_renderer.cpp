@@ -127,6 +127,11 @@ Result<RenderOutcome> render_recipe(RenderRequest request) {
   outcome.png_path = png_path;
 
   if (request.write_recipe) {
+    // What the image shows: scripted input may have changed the step, selection or parameters.
+    recipe.step = model->step();
+    recipe.selected_id = model->selected_id();
+    recipe.method = model->method();
+    recipe.params = model->params();
     recipe.session_hash = session_hash;
     recipe.database_hash = model->database()->info.content_hash;
     recipe.panel_settings = nlohmann::json::object();
