@@ -34,7 +34,8 @@ constexpr ParamDescriptor kTable[] = {
   {"feature_radius", &P::feature_radius, "m", 0.0, 0.1, true, "§4.1",
    "FPFH support radius"},
   {"tactile_image_features", &P::tactile_image_features, "bool", 0.0, 1.0, false, "Eq 9.1",
-   "input features from each Tactile Image's own points, fused by the running mean (§9.1), not from PC_cum"},
+   "input features from each Tactile Image's own points, fused by the running mean (§9.1), not from PC_cum; "
+   "measured by `features rank`, not yet used by the recognition methods (only false is accepted)"},
   {"triplet_min_dist", &P::triplet_min_dist, "m", 0.0, 1.0, false, "§4.3",
    "triplet points are pairwise farther apart than this"},
   {"triplet_dist_tol", &P::triplet_dist_tol, "m", 0.0, 0.1, true, "§4.3",
@@ -200,6 +201,11 @@ Status validate(const RecognitionParams& params) {
     return Error{"parameter 'penalty_pts_min' = " + format_number(params.penalty_pts_min) +
                  " exceeds 'penalty_pts_max' = " + format_number(params.penalty_pts_max) +
                  ": valid range [0, penalty_pts_max] (Eq 5.6)"};
+  }
+  if (params.tactile_image_features) {  // docs/parts.md: the methods still take PC_cum's features
+    return Error{
+        "parameter 'tactile_image_features' = true is not supported by the recognition methods yet "
+        "(`haptoscope features rank` measures it, docs/parts.md): valid value false"};
   }
   return ok_status();
 }
