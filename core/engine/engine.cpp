@@ -225,8 +225,9 @@ bool Engine::serve_from_cache(const Job& job) {
   if (!loaded->has_value()) return false;
   const session::StoredRun& run = **loaded;
   if (run.steps.size() != session.steps.size() || run.seed != job.seed ||
-      run.database != db.info.content_hash || run.annotations != job.options.annotation_hash)
-    return false;  // another seed / database / annotations / a grown session: recompute (and replace)
+      run.database != db.info.content_hash || run.annotations != job.options.annotation_hash ||
+      run.revision != kResultsRevision)
+    return false;  // another seed / database / annotations / code revision / a grown session: recompute
 
   // Convert everything first, so a stored run naming an unknown object publishes nothing.
   std::vector<std::shared_ptr<StepResult>> results;
@@ -409,6 +410,7 @@ void Engine::run(const Job& job) {
     run.seed = job.seed;
     run.database = db.info.content_hash;
     run.annotations = job.options.annotation_hash;
+    run.revision = kResultsRevision;
     run.steps = std::move(stored);
     Status s = session::store_results(session.path, run);
     stored_ok = s.ok();

@@ -133,6 +133,7 @@ std::string run_row_json(const StoredRun& run) {
   j["seed"] = std::to_string(run.seed);  // a string: 64-bit seeds exceed a double's exact range
   j["database"] = run.database;
   if (!run.annotations.empty()) j["annotations"] = run.annotations;
+  if (!run.revision.empty()) j["revision"] = run.revision;
   return j.dump();
 }
 
@@ -321,6 +322,8 @@ Result<std::optional<StoredRun>> load_results(const std::string& session_path, c
       if (format != kRunFormat)
         return make_error(session_path, where, "payload: format \"" + format + "\", expected " + kRunFormat);
       if (j.contains("annotations") && !r.get(j, "annotations", run.annotations))  // optional
+        return make_error(session_path, where, "payload: " + r.what);
+      if (j.contains("revision") && !r.get(j, "revision", run.revision))  // optional
         return make_error(session_path, where, "payload: " + r.what);
       if (steps < 0) return make_error(session_path, where, "payload: steps: expected >= 0");
       char* end = nullptr;

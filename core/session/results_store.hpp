@@ -47,6 +47,7 @@ struct StoredRun {
   std::uint64_t seed = 0;         // the seed the run used
   std::string database;           // content hash of the object database it ran against
   std::string annotations;        // annotation hash the run honoured ("" none; core/annotation)
+  std::string revision;           // the results revision of the code that made it ("" before r2; engine.hpp)
   std::vector<StoredStep> steps;  // steps 0, 1, ..., in order
 };
 

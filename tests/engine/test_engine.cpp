@@ -262,6 +262,32 @@ TEST_F(EngineTest, FakeRunPublishesEveryStepStoresAndServesFromCache) {
   EXPECT_EQ(s.recognizer_steps, 4);
 }
 
+// A run stored by code of another results revision (e.g. before a fix that changes results) is
+// recomputed, not served; the recomputed run carries the current revision.
+TEST_F(EngineTest, StoredRunOfAnotherCodeRevisionIsRecomputed) {
+  std::atomic<int> calls{0};
+  Engine engine;
+  engine.set_recognizer_factory(fake_factory(&calls, 0));
+  ASSERT_TRUE(engine.start(session_, *db_, Method::bricpsf, RecognitionParams{}).ok());
+  ASSERT_EQ(engine.wait().state, RunState::finished);
+  const std::string hash = recognition::params_hash(RecognitionParams{});
+  auto stored = session::load_results(path_, "bricpsf", hash);
+  ASSERT_TRUE(stored.ok() && stored->has_value());
+  EXPECT_EQ((*stored)->revision, kResultsRevision);
+
+  session::StoredRun old = **stored;
+  old.revision = "";  // as written before revisions were recorded
+  ASSERT_TRUE(session::store_results(path_, old).ok());
+  ASSERT_TRUE(engine.start(session_, *db_, Method::bricpsf, RecognitionParams{}).ok());
+  const RunSummary s = engine.wait();
+  EXPECT_FALSE(s.from_cache);
+  EXPECT_EQ(s.recognizer_steps, 4);
+  EXPECT_EQ(calls.load(), 8);
+  stored = session::load_results(path_, "bricpsf", hash);
+  ASSERT_TRUE(stored.ok() && stored->has_value());
+  EXPECT_EQ((*stored)->revision, kResultsRevision);
+}
+
 TEST_F(EngineTest, CancelStopsTheRunAndStoresNothing) {
   std::atomic<int> calls{0};
   Engine engine;
