@@ -49,7 +49,7 @@ class InputPlayer {
   explicit InputPlayer(std::vector<InputAction> actions) : actions_(std::move(actions)) {}
   // Sets the ImGui IO state for the next frame. An error when a click names an item no panel noted.
   [[nodiscard]] Status before_frame(ImGuiIO& io);
-  [[nodiscard]] bool done() const { return next_ >= actions_.size() && phase_ == 0; }
+  [[nodiscard]] bool done() const { return next_ >= actions_.size() && phase_ == 0 && idle_left_ == 0; }
 
  private:
   std::vector<InputAction> actions_;
