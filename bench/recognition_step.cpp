@@ -8,7 +8,7 @@
 // every hypothesis (Eq 5.1, every contact and free-space point) and one pcl::IterativeClosestPoint per
 // hypothesis (its result limited to the maximum pose change like the lean ICP). Feature estimation,
 // pruning, triplet registration and the mapping are the same code on both sides. The baseline runs on
-// a prefix of the session (--baseline-steps, default 10; the thesis took 19-80 s per step) and the
+// a prefix of the session (--baseline-steps, default all 40: ~45 s; the thesis took 19-80 s per step) and the
 // ratio compares the same steps.
 //
 //   bench_recognition_step [--steps N] [--baseline-steps K] [--object NAME] [--seed S]
@@ -294,7 +294,7 @@ std::vector<StepFigures> run(const session::Session& session, const std::vector<
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::size_t steps = 40, baseline_steps = 10, objects = 45;
+  std::size_t steps = 40, baseline_steps = 40, objects = 45;
   std::string object = "mug";
   std::uint64_t seed = 7;
   bool ours_only = false;
