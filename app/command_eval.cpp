@@ -11,6 +11,7 @@
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
+#include "app/recognition_args.hpp"
 #include "core/database/database.hpp"
 #include "core/eval/eval_report.hpp"
 #include "core/eval/eval_runner.hpp"
@@ -23,22 +24,24 @@ namespace {
 
 using recognition::Method;
 
-const std::vector<FlagSpec> kEvalFlags = {
-    {"db", true, "DB: the object database (required unless --merge)"},
-    {"method", true,
-     "batch-ransac|batch-ransac-icp|bricpsf|bricpsf-movable (default bricpsf, bricpsf-movable for movable "
-     "sessions)"},
-    {"params", true, "FILE.json: recognition parameters (keys as in METHOD.md; missing keys keep defaults)"},
-    {"set", true, "name=value: override one parameter (repeatable; applied after --params)"},
-    {"no-free-space", false, "evaluate without free space (use_free_space=false)"},
-    {"jobs", true, "N: sessions run in parallel, one engine each (default 1)"},
-    {"json", false, "print one JSON object (aggregates and the per-run values) instead of the table"},
-    {"csv", true, "FILE: also write the per-step aggregates as CSV"},
-    {"shard", true,
-     "i/n: run only sessions at positions k (0-based) with k mod n == i-1; merge with --merge"},
-    {"merge", false, "combine the --json outputs of shards given as arguments (SHARD.json...)"},
-    {"help", false, "this text"},
-};
+const std::vector<FlagSpec> kEvalFlags = [] {
+  std::vector<FlagSpec> flags = {
+      {"db", true, "DB: the object database (required unless --merge)"},
+  };
+  for (const FlagSpec& f : recognition_flag_specs()) flags.push_back(f);
+  flags.insert(
+      flags.end(),
+      {
+          {"jobs", true, "N: sessions run in parallel, one engine each (default 1)"},
+          {"json", false, "print one JSON object (aggregates and the per-run values) instead of the table"},
+          {"csv", true, "FILE: also write the per-step aggregates as CSV"},
+          {"shard", true,
+           "i/n: run only sessions at positions k (0-based) with k mod n == i-1; merge with --merge"},
+          {"merge", false, "combine the --json outputs of shards given as arguments (SHARD.json...)"},
+          {"help", false, "this text"},
+      });
+  return flags;
+}();
 
 constexpr const char* kSynopsis =
     "haptoscope eval --db DB SESSION... [--method batch-ransac|batch-ransac-icp|bricpsf|bricpsf-movable] "
@@ -64,24 +67,10 @@ Result<EvalArgs> eval_args_from(const ParsedArgs& a) {
   auto db = a.get("db");
   if (!db) return Error{"eval: --db DB is required"};
   r.db_path = *db;
-  if (auto m = a.get("method")) {
-    Method method;
-    if (!recognition::parse_method(*m, method))
-      return Error{"--method: expected batch-ransac, batch-ransac-icp, bricpsf or bricpsf-movable, got \"" +
-                   *m + "\""};
-    r.method = method;
-  }
-  if (auto file = a.get("params")) {
-    auto loaded = recognition::load_params(*file);
-    if (!loaded) return loaded.error();
-    r.params = *loaded;
-  }
-  if (a.has("no-free-space")) r.params.use_free_space = false;
-  if (a.has("set"))
-    for (const std::string& assignment : a.flags.at("set"))
-      if (Status s = recognition::set_param(r.params, assignment); !s)
-        return Error{"--set: " + s.error().message};
-  if (Status s = recognition::validate(r.params); !s) return s.error();
+  auto recognition = recognition_args_from(a);
+  if (!recognition) return recognition.error();
+  r.method = recognition->method;
+  r.params = recognition->params;
   if (auto j = a.get("jobs")) {
     auto v = parse_integer(*j, "jobs");
     if (!v) return v.error();

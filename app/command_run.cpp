@@ -8,6 +8,7 @@
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
+#include "app/recognition_args.hpp"
 #include "core/annotation/annotated_session.hpp"
 #include "core/annotation/annotation_store.hpp"
 #include "core/database/database.hpp"
@@ -21,19 +22,21 @@ namespace {
 
 using recognition::Method;
 
-const std::vector<FlagSpec> kRunFlags = {
-    {"db", true, "DB: the object database (required)"},
-    {"method", true,
-     "batch-ransac|batch-ransac-icp|bricpsf|bricpsf-movable (default bricpsf, bricpsf-movable for movable "
-     "sessions)"},
-    {"params", true, "FILE.json: recognition parameters (keys as in METHOD.md; missing keys keep defaults)"},
-    {"set", true, "name=value: override one parameter (repeatable; applied after --params)"},
-    {"no-free-space", false, "evaluate without free space (use_free_space=false)"},
-    {"top", true, "K: hypotheses listed per step (text: under each step line; JSON: default all)"},
-    {"seed", true, "S: random seed (default: the session's seed)"},
-    {"json", false, "print one JSON object instead of text"},
-    {"help", false, "this text"},
-};
+const std::vector<FlagSpec> kRunFlags = [] {
+  std::vector<FlagSpec> flags = {
+      {"db", true, "DB: the object database (required)"},
+  };
+  for (const FlagSpec& f : recognition_flag_specs()) flags.push_back(f);
+  flags.insert(
+      flags.end(),
+      {
+          {"top", true, "K: hypotheses listed per step (text: under each step line; JSON: default all)"},
+          {"seed", true, "S: random seed (default: the session's seed)"},
+          {"json", false, "print one JSON object instead of text"},
+          {"help", false, "this text"},
+      });
+  return flags;
+}();
 
 constexpr const char* kSynopsis =
     "haptoscope run SESSION --db DB [--method batch-ransac|batch-ransac-icp|bricpsf|bricpsf-movable] "
@@ -57,24 +60,10 @@ Result<RunArgs> run_args_from(const ParsedArgs& a) {
   auto db = a.get("db");
   if (!db) return Error{"run: --db DB is required"};
   r.db_path = *db;
-  if (auto m = a.get("method")) {
-    Method method;
-    if (!recognition::parse_method(*m, method))
-      return Error{"--method: expected batch-ransac, batch-ransac-icp, bricpsf or bricpsf-movable, got \"" +
-                   *m + "\""};
-    r.method = method;
-  }
-  if (auto file = a.get("params")) {
-    auto loaded = recognition::load_params(*file);
-    if (!loaded) return loaded.error();
-    r.params = *loaded;
-  }
-  if (a.has("no-free-space")) r.params.use_free_space = false;
-  if (a.has("set"))
-    for (const std::string& assignment : a.flags.at("set"))
-      if (Status s = recognition::set_param(r.params, assignment); !s)
-        return Error{"--set: " + s.error().message};
-  if (Status s = recognition::validate(r.params); !s) return s.error();
+  auto recognition = recognition_args_from(a);
+  if (!recognition) return recognition.error();
+  r.method = recognition->method;
+  r.params = recognition->params;
   if (auto t = a.get("top")) {
     auto v = parse_integer(*t, "top");
     if (!v) return v.error();
