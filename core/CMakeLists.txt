@@ -14,9 +14,10 @@ add_subdirectory(exploration)
 add_subdirectory(recording)
 add_subdirectory(database)
 add_subdirectory(engine)
+add_subdirectory(parts)
 add_subdirectory(eval)
 
 add_library(haptoscope_core INTERFACE)
 target_link_libraries(haptoscope_core INTERFACE
   haptoscope_common haptoscope_assets haptoscope_geometry haptoscope_storage haptoscope_features haptoscope_recognition haptoscope_session haptoscope_annotation haptoscope_sensor haptoscope_mapping haptoscope_sim
-  haptoscope_exploration haptoscope_recording haptoscope_database haptoscope_engine haptoscope_eval)
+  haptoscope_exploration haptoscope_recording haptoscope_database haptoscope_engine haptoscope_eval haptoscope_parts)

@@ -1,0 +1,86 @@
+#include "core/parts/regions.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/geometry/kd_tree.hpp"
+
+namespace haptoscope::parts {
+
+const char* to_string(RegionStatus status) {
+  switch (status) {
+    case RegionStatus::new_region:
+      return "new";
+    case RegionStatus::modified:
+      return "modified";
+    case RegionStatus::unchanged:
+      return "unchanged";
+    case RegionStatus::merged:
+      return "merged";
+    case RegionStatus::deleted:
+      return "deleted";
+  }
+  return "?";
+}
+
+geometry::Cloud segment_region(const geometry::Cloud& edge_points, const geometry::Cloud& cloud,
+                               double distance) {
+  geometry::Cloud out;
+  if (edge_points.empty()) return out;
+  const geometry::KdTree tree(edge_points);
+  for (const auto& p : cloud)
+    if (tree.nearest(p).distance <= distance) out.push_back(p);
+  return out;
+}
+
+std::vector<Region> RegionTracker::update(const mapping::CumulativeEdges& edges,
+                                          const geometry::Cloud& cumulative_cloud) {
+  std::vector<Region> alive;
+  for (const mapping::CumulativeEdge& e : edges.edges()) {
+    if (static_cast<int>(e.points.size()) < params_.min_edge_points) continue;
+    Region r;
+    r.id = e.id;
+    r.edge_points = e.points;
+    r.points = segment_region(e.points, cumulative_cloud, params_.region_distance);
+    if (static_cast<int>(r.points.size()) < params_.min_region_points) continue;
+    alive.push_back(std::move(r));
+  }
+  const auto previous_count = [&](int id) -> int {
+    for (const auto& [pid, n] : previous_)
+      if (pid == id) return n;
+    return -1;
+  };
+  std::vector<Region> deleted;
+  for (const auto& [pid, n] : previous_) {
+    const int now = edges.resolve(pid);
+    const bool still = std::any_of(alive.begin(), alive.end(), [&](const Region& r) { return r.id == pid; });
+    if (still) continue;
+    Region d;
+    d.id = pid;
+    d.status = RegionStatus::deleted;
+    d.previous_points = n;
+    d.merged_into = now != pid ? now : -1;
+    deleted.push_back(std::move(d));
+  }
+  for (Region& r : alive) {
+    const int before = previous_count(r.id);
+    for (const Region& d : deleted)
+      if (d.merged_into == r.id) r.merged_from.push_back(d.id);
+    r.previous_points = std::max(before, 0);
+    if (!r.merged_from.empty())
+      r.status = RegionStatus::merged;
+    else if (before < 0)
+      r.status = RegionStatus::new_region;
+    else if (std::abs(static_cast<double>(r.points.size()) - before) >
+             params_.modified_share * std::max(before, 1))
+      r.status = RegionStatus::modified;
+    else
+      r.status = RegionStatus::unchanged;
+  }
+  previous_.clear();
+  for (const Region& r : alive) previous_.emplace_back(r.id, static_cast<int>(r.points.size()));
+  for (Region& d : deleted) alive.push_back(std::move(d));
+  return alive;
+}
+
+}  // namespace haptoscope::parts
