@@ -8,7 +8,8 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 find_package(VTK REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonTransforms
   RenderingCore RenderingOpenGL2 RenderingFreeType
-  IOImage)
+  IOImage
+  ChartsCore RenderingContext2D RenderingContextOpenGL2 IOExportGL2PS RenderingGL2PSOpenGL2)  # vector plots
 
 set(imgui_backend_dir /usr/share/doc/libimgui-dev/examples/backends)
 add_library(haptoscope_imgui_gl3 STATIC imgui_gl3_backend.cxx)
