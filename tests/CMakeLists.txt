@@ -24,6 +24,7 @@ if(TARGET test_cli)
   target_compile_definitions(test_cli PRIVATE HAPTOSCOPE_EXE="$<TARGET_FILE:haptoscope>")
 endif()
 
+haptoscope_test_suite(widgets DEPS haptoscope_widgets)  # viewer logic without a GL context (recent files, ...)
 haptoscope_test_suite(viewer DEPS haptoscope_engine haptoscope_session haptoscope_mapping
   opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)  # renders via haptoscope-render
 if(TARGET test_viewer)
