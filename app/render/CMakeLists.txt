@@ -3,7 +3,7 @@
 # line would break GLX in the interactive viewer (DESIGN.md "Rendering").
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_executable(haptoscope-render
-  render_main.cpp headless_renderer.cpp osmesa_context.cpp gl_overrides.cpp ${PROJECT_SOURCE_DIR}/app/cli_args.cpp)
+  render_main.cpp headless_renderer.cpp figure_output.cpp osmesa_context.cpp gl_overrides.cpp ${PROJECT_SOURCE_DIR}/app/cli_args.cpp)
 # libOSMesa must come before libGL so that the gl* entry points resolve to OSMesa's.
 target_link_libraries(haptoscope-render PRIVATE PkgConfig::OSMESA haptoscope_widgets haptoscope_core
   nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
