@@ -11,9 +11,11 @@
 #include <filesystem>
 #include <memory>
 
+#include "widgets/export_recipe.hpp"
 #include "widgets/figure_recipe.hpp"
 #include "widgets/imgui_renderer.hpp"
 #include "widgets/panel.hpp"
+#include "widgets/user_config.hpp"
 #include "widgets/viewer_frame.hpp"
 #include "widgets/viewer_model.hpp"
 #include "widgets/viewer_ui.hpp"
@@ -25,58 +27,31 @@ namespace {
 std::string glfw_error;
 void on_glfw_error(int code, const char* text) { glfw_error = std::to_string(code) + ": " + text; }
 
-// $XDG_CONFIG_HOME/haptoscope/imgui.ini (else ~/.config/haptoscope/imgui.ini); empty if neither is set.
-std::string layout_file() {
-  std::filesystem::path dir;
-  if (const char* xdg = std::getenv("XDG_CONFIG_HOME"); xdg && *xdg)
-    dir = xdg;
-  else if (const char* home = std::getenv("HOME"); home && *home)
-    dir = std::filesystem::path(home) / ".config";
-  else
-    return {};
-  dir /= "haptoscope";
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  return ec ? std::string() : (dir / "imgui.ini").string();
-}
-
 std::filesystem::path self_directory() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::filesystem::path(".") : exe.parent_path();
 }
 
-// Ctrl+E: the current view as a recipe in ./haptoscope-figures/, re-rendered offscreen by
-// haptoscope-render in a child process (the GUI does not wait), so the PNG is the one
-// `haptoscope figure RECIPE.json` gives.
-void export_figure(widgets::ViewerModel& model, widgets::ViewerUi& ui, GLFWwindow* window) {
-  if (!model.session() || !model.database()) {
-    model.log().error("export: open a session and a database first");
+// Ctrl+E: the chosen view (window or panel; PNG, or the plots as PDF/EPS/CSV) as a recipe in
+// ./haptoscope-figures/, rendered offscreen by haptoscope-render in a child process (the GUI does not
+// wait), so the figure is the one `haptoscope figure RECIPE.json` gives.
+void export_figure(widgets::ViewerModel& model, widgets::ViewerUi& ui, GLFWwindow* window,
+                   const widgets::ExportChoice& choice) {
+  int width = 0, height = 0;
+  glfwGetWindowSize(window, &width, &height);
+  auto r = widgets::export_recipe(model, ui, choice, width, height);
+  if (!r) {
+    model.log().error(r.error().message);
     return;
   }
-  widgets::FigureRecipe r;
-  r.session_path = std::filesystem::absolute(model.session_path()).string();
-  r.session_hash = widgets::session_content_hash(*model.session());
-  r.database_path = std::filesystem::absolute(model.database_path()).string();
-  r.database_hash = model.database()->info.content_hash;
-  r.method = model.method();
-  r.params = model.params();
-  r.step = model.step();
-  glfwGetWindowSize(window, &r.width, &r.height);
-  r.selected_id = model.selected_id();
-  widgets::PanelContext ctx{model, ui};
-  for (const auto& p : widgets::panels())
-    if (p.save_settings) r.panel_settings[p.name] = p.save_settings(ctx);
-  std::error_code ec;
-  std::filesystem::create_directories("haptoscope-figures", ec);
-  char name[64];
-  std::snprintf(name, sizeof(name), "figure-step%d-%lld.json", r.step,
-                static_cast<long long>(std::time(nullptr)));
-  const std::string recipe = (std::filesystem::absolute("haptoscope-figures") / name).string();
-  if (Status s = widgets::save_recipe(r, recipe); !s) {
-    model.log().error("export: " + s.error().message);
+  auto saved = widgets::save_export_recipe(*r, "haptoscope-figures",
+                                           std::to_string(static_cast<long long>(std::time(nullptr))));
+  if (!saved) {
+    model.log().error("export: " + saved.error().message);
     return;
   }
+  const std::string recipe = *saved;
   const std::string renderer = (self_directory() / "haptoscope-render").string();
   std::vector<std::string> args = {renderer, "figure", recipe};
   std::vector<char*> argv;
@@ -87,7 +62,8 @@ void export_figure(widgets::ViewerModel& model, widgets::ViewerUi& ui, GLFWwindo
     model.log().error("export: cannot run " + renderer);
     return;
   }
-  model.log().info("export: rendering " + std::filesystem::path(recipe).replace_extension(".png").string() +
+  model.log().info("export: rendering " +
+                   std::filesystem::path(recipe).replace_extension("." + r->output).string() +
                    " offscreen (recipe " + recipe + ")");
 }
 
@@ -108,7 +84,7 @@ Status run_glfw_viewer(const ViewOptions& options) {
   glfwMakeContextCurrent(window);
   glfwSwapInterval(1);
 
-  widgets::create_imgui_context({1.0f, layout_file()});
+  widgets::create_imgui_context({1.0f, widgets::user_config_file("imgui.ini")});
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   if (Status s = widgets::init_gl_renderer(); !s) {
     ImGui_ImplGlfw_Shutdown();
@@ -120,9 +96,14 @@ Status run_glfw_viewer(const ViewOptions& options) {
   {
     auto model = std::make_unique<widgets::ViewerModel>();
     auto ui = std::make_unique<widgets::ViewerUi>();  // holds GL resources: destroyed before the context
-    if (!options.database_path.empty()) (void)model->open_database(options.database_path);
-    if (!options.session_path.empty()) (void)model->open_session(options.session_path);
-    ui->export_figure = [&] { export_figure(*model, *ui, window); };
+    if (Status s = ui->recent.load(widgets::user_config_file("recent.json")); !s)
+      model->log().error("recent files: " + s.error().message + " (kept as " + ui->recent.path +
+                         ".bad; starting a new list)");
+    if (!options.database_path.empty() && model->open_database(options.database_path))
+      (void)ui->recent.note_opened(widgets::RecentKind::database, options.database_path);
+    if (!options.session_path.empty() && model->open_session(options.session_path))
+      (void)ui->recent.note_opened(widgets::RecentKind::session, options.session_path);
+    ui->export_figure = [&](const widgets::ExportChoice& c) { export_figure(*model, *ui, window, c); };
     bool quit = false;
     while (!quit && !glfwWindowShouldClose(window)) {
       // Wake at least every 50 ms so that engine results and playback show without input events.

@@ -64,6 +64,7 @@ nlohmann::json to_json(const FigureRecipe& r) {
   j["size"] = {r.width, r.height};
   j["scale"] = r.scale;
   j["selected_hypothesis"] = r.selected_id;
+  j["output"] = r.output;
   j["panel_settings"] = r.panel_settings;
   return nlohmann::json(j);
 }
@@ -118,6 +119,10 @@ Result<FigureRecipe> recipe_from_json(const nlohmann::json& j, const std::string
       return fail("selected_hypothesis", "expected an id or -1");
     r.selected_id = j["selected_hypothesis"].get<std::int64_t>();
   }
+  if (!text("output", r.output, false) || !is_figure_output(r.output))
+    return fail("output", "expected png, pdf, eps or csv");
+  if (r.output != "png" && r.panel != "plots")
+    return fail("output", "pdf, eps and csv figures are of the plots panel (panel \"plots\")");
   if (j.contains("panel_settings")) {
     if (!j["panel_settings"].is_object()) return fail("panel_settings", "expected an object");
     r.panel_settings = j["panel_settings"];
@@ -141,6 +146,10 @@ Status save_recipe(const FigureRecipe& recipe, const std::string& path) {
   out << to_json(recipe).dump(2) << "\n";
   if (!out) return make_error(path, "", "write failed");
   return ok_status();
+}
+
+bool is_figure_output(const std::string& output) {
+  return output == "png" || output == "pdf" || output == "eps" || output == "csv";
 }
 
 std::string recipe_path_for(const std::string& figure_path) {

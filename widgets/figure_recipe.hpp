@@ -26,6 +26,9 @@ struct FigureRecipe {
   int width = 1600, height = 1000;  // at scale 1 (the image is width*scale x height*scale)
   int scale = 1;
   std::int64_t selected_id = -1;
+  // What the figure is: "png" (an image of the panel or window), or for the plots panel "pdf" / "eps"
+  // (vector charts, plus the CSV of their data beside) or "csv" (the data alone).
+  std::string output = "png";
   nlohmann::json panel_settings = nlohmann::json::object();  // panel name -> its settings
 };
 
@@ -38,6 +41,8 @@ struct FigureRecipe {
 [[nodiscard]] Result<FigureRecipe> recipe_from_json(const nlohmann::json& j, const std::string& source);
 [[nodiscard]] Result<FigureRecipe> load_recipe(const std::string& path);
 [[nodiscard]] Status save_recipe(const FigureRecipe& recipe, const std::string& path);
+// "png", "pdf", "eps", "csv" (the figure file types); recipe outputs and --out extensions.
+[[nodiscard]] bool is_figure_output(const std::string& output);
 // FILE.png -> FILE.json (the recipe beside a figure).
 [[nodiscard]] std::string recipe_path_for(const std::string& figure_path);
 

@@ -28,12 +28,12 @@ PlotSeries plot_series(const ViewerModel& model) {
 
 std::string plot_series_csv(const PlotSeries& s) {
   std::string out = "step,true_rank,top1_weight,pose_error_mm\n";
-  char line[160];
+  char line[256];
   auto field = [](double v, char* buf, std::size_t n) {
     if (std::isnan(v))
       buf[0] = 0;
     else
-      std::snprintf(buf, n, "%.9g", v);
+      std::snprintf(buf, n, "%.17g", v);  // round-trips the double exactly
   };
   for (std::size_t i = 0; i < s.step.size(); ++i) {
     char rank[32], weight[32], error[32];

@@ -1,12 +1,15 @@
 #include "widgets/viewer_frame.hpp"
 
 #include <imgui.h>
-#include <imgui_stdlib.h>
 
 #include <algorithm>
 #include <string>
 #include <vector>
 
+#include "widgets/annotation_actions.hpp"
+#include "widgets/export_dialog.hpp"
+#include "widgets/file_browser.hpp"
+#include "widgets/input_script.hpp"
 #include "widgets/panel.hpp"
 
 namespace haptoscope::widgets {
@@ -49,37 +52,76 @@ void advance_playback(ViewerModel& model, ViewerUi& ui) {
   }
 }
 
-struct OpenDialog {
-  bool session = true;
-  std::string path;
-};
+// Opens a session or database from a dialog or the recent list; a success goes first in the recent
+// files, a failure is logged (and returned: the dialog shows it).
+Status open_document(ViewerModel& model, ViewerUi& ui, RecentKind kind, const std::string& path) {
+  Status s = kind == RecentKind::session ? model.open_session(path) : model.open_database(path);
+  if (s) {
+    if (Status saved = ui.recent.note_opened(kind, path); !saved)
+      model.log().warning("recent files not saved: " + saved.error().message);
+  }
+  return s;
+}
+
+void open_browser(FileBrowser& browser, const ViewerModel& model, const ViewerUi& ui, RecentKind kind) {
+  const bool session = kind == RecentKind::session;
+  std::string start = session ? model.session_path() : model.database_path();
+  if (start.empty()) start = session ? model.database_path() : model.session_path();
+  browser.open(session ? "Open session" : "Open database", session ? ".hsession" : ".hdb", start,
+               ui.recent.list.of_kind(kind));
+}
 
 FrameResult draw_menu(ViewerModel& model, ViewerUi& ui, float& menu_height) {
   FrameResult result;
-  static OpenDialog dialog;  // GUI thread only
-  bool open_popup = false;
+  static FileBrowser browser;  // GUI thread only
+  static RecentKind browsing = RecentKind::session;
+  static ExportDialog exporter;
   const bool ctrl = ImGui::GetIO().KeyCtrl;
-  if (ctrl && ImGui::IsKeyPressed(kKeyE, false) && ui.export_figure) ui.export_figure();
+  if (ctrl && ImGui::IsKeyPressed(kKeyE, false) && ui.export_figure) exporter.open_requested = true;
   if (ctrl && ImGui::IsKeyPressed(kKeyO, false)) {
-    dialog = {true, model.session_path()};
-    open_popup = true;
+    browsing = RecentKind::session;
+    open_browser(browser, model, ui, browsing);
   }
   if (ImGui::BeginMainMenuBar()) {
     menu_height = ImGui::GetWindowSize().y;
-    if (ImGui::BeginMenu("File")) {
+    const bool file_menu = ImGui::BeginMenu("File");
+    note_item("menu.file");
+    if (file_menu) {
       if (ImGui::MenuItem("Open session...", "Ctrl+O")) {
-        dialog = {true, model.session_path()};
-        open_popup = true;
+        browsing = RecentKind::session;
+        open_browser(browser, model, ui, browsing);
       }
+      note_item("menu.file.open_session");
       if (ImGui::MenuItem("Open database...")) {
-        dialog = {false, model.database_path()};
-        open_popup = true;
+        browsing = RecentKind::database;
+        open_browser(browser, model, ui, browsing);
       }
-      if (ui.export_figure && ImGui::MenuItem("Export figure", "Ctrl+E")) ui.export_figure();
+      note_item("menu.file.open_database");
+      if (ImGui::BeginMenu("Open recent", !ui.recent.list.files.empty())) {
+        const std::vector<RecentFile> files = ui.recent.list.files;  // opening reorders the list
+        for (std::size_t i = 0; i < files.size(); ++i) {
+          const std::string label =
+              std::string(files[i].kind == RecentKind::session ? "session  " : "database ") + files[i].path +
+              "##recent" + std::to_string(i);
+          if (ImGui::MenuItem(label.c_str())) (void)open_document(model, ui, files[i].kind, files[i].path);
+          note_item("menu.file.recent." + std::to_string(i));
+        }
+        ImGui::Separator();
+        if (ImGui::MenuItem("Clear list")) {
+          ui.recent.list.files.clear();
+          if (!ui.recent.path.empty())
+            if (Status s = save_recent_files(ui.recent.list, ui.recent.path); !s)
+              model.log().warning("recent files not saved: " + s.error().message);
+        }
+        ImGui::EndMenu();
+      }
+      if (ui.export_figure && ImGui::MenuItem("Export figure...", "Ctrl+E")) exporter.open_requested = true;
+      note_item("menu.file.export");
       ImGui::Separator();
       if (ImGui::MenuItem("Quit")) result.quit = true;
       ImGui::EndMenu();
     }
+    draw_annotation_edit_menu(model);
     if (ImGui::BeginMenu("View")) {
       for (const PanelInfo& p : panels()) {
         bool& open = ui.open.try_emplace(p.name, true).first->second;
@@ -89,29 +131,16 @@ FrameResult draw_menu(ViewerModel& model, ViewerUi& ui, float& menu_height) {
       if (ImGui::MenuItem("Reset layout")) ui.reset_layout = true;
       ImGui::EndMenu();
     }
+    draw_stale_results_indicator(model);
     if (const LogLine* error = model.log().last_error()) {
       ImGui::SameLine(0, ImGui::GetFontSize() * 2);
       ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", error->text.c_str());
     }
     ImGui::EndMainMenuBar();
   }
-  if (open_popup) ImGui::OpenPopup("Open file");
-  if (ImGui::BeginPopupModal("Open file", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::TextUnformatted(dialog.session ? "Session file (.hsession):" : "Object database (.hdb):");
-    ImGui::SetNextItemWidth(ImGui::GetFontSize() * 30);
-    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-    const bool enter = ImGui::InputText("##path", &dialog.path, ImGuiInputTextFlags_EnterReturnsTrue);
-    if (ImGui::Button("Open") || enter) {
-      if (dialog.session)
-        (void)model.open_session(dialog.path);
-      else
-        (void)model.open_database(dialog.path);
-      ImGui::CloseCurrentPopup();
-    }
-    ImGui::SameLine();
-    if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
-    ImGui::EndPopup();
-  }
+  draw_file_browser(browser,
+                    [&](const std::string& path) { return open_document(model, ui, browsing, path); });
+  draw_export_dialog(exporter, ui);
   return result;
 }
 
@@ -122,6 +151,7 @@ FrameResult draw_viewer_frame(ViewerModel& model, ViewerUi& ui) {
   FrameResult result;
   const ImGuiIO& io = ImGui::GetIO();
   PanelContext ctx{model, ui};
+  apply_annotation_shortcuts(model);  // with any panel open (or none)
 
   if (!ui.only_panel.empty()) {  // one panel filling the display (render --panel)
     if (const PanelInfo* p = find_panel(ui.only_panel)) {
@@ -167,7 +197,8 @@ FrameResult draw_viewer_frame(ViewerModel& model, ViewerUi& ui) {
     if (ImGui::Begin(id.c_str(), nullptr, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar) &&
         ImGui::BeginTabBar("##tabs", ImGuiTabBarFlags_Reorderable)) {
       for (const PanelInfo* p : group) {
-        if (ImGui::BeginTabItem(p->title, &ui.open[p->name])) {
+        const bool prefer = (ui.headless || ui.reset_layout) && p->preferred && p->preferred(model);
+        if (ImGui::BeginTabItem(p->title, &ui.open[p->name], prefer ? ImGuiTabItemFlags_SetSelected : 0)) {
           p->draw(ctx);
           ImGui::EndTabItem();
         }

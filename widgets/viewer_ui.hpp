@@ -8,7 +8,16 @@
 #include <memory>
 #include <string>
 
+#include "widgets/recent_files.hpp"
+
 namespace haptoscope::widgets {
+
+// What File > Export figure exports (widgets/export_dialog.hpp).
+struct ExportChoice {
+  std::string panel = "window";  // "window" or a panel name
+  std::string output = "png";    // png, or for "plots": pdf, eps (vector + CSV beside), csv
+  int scale = 1;                 // png: 1, 2 or 4
+};
 
 struct ViewerUi {
   float scale = 1.0f;         // 1, 2, 4: fonts, paddings and point sizes are multiplied by it
@@ -20,9 +29,12 @@ struct ViewerUi {
   double play_steps_per_second = 2.0;
   double play_accumulator = 0.0;
   std::map<std::string, bool> open;
-  // Ctrl+E / File > Export figure: set by the interactive provider (writes a recipe and re-renders it
-  // offscreen with the headless renderer); empty: export is not offered.
-  std::function<void()> export_figure;  // panel name -> window open
+  // Ctrl+E / File > Export figure (a dialog, then this): set by the interactive provider (writes a
+  // recipe and re-renders it offscreen with the headless renderer); empty: export is not offered.
+  std::function<void(const ExportChoice&)> export_figure;
+  // File > Open recent and the open dialogs' recent lists; the provider loads it from
+  // user_config_file("recent.json") (headless: not persisted).
+  RecentFilesStore recent;
 
   template <class T>
   T& panel_state(const std::string& name) {

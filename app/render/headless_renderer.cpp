@@ -2,9 +2,12 @@
 
 #include <imgui.h>
 
+#include <filesystem>
 #include <memory>
 
+#include "app/render/figure_output.hpp"
 #include "app/render/osmesa_context.hpp"
+#include "widgets/export_recipe.hpp"
 #include "widgets/imgui_renderer.hpp"
 #include "widgets/input_script.hpp"
 #include "widgets/panel.hpp"
@@ -55,6 +58,8 @@ Result<RenderOutcome> render_recipe(RenderRequest request) {
     for (const auto& p : widgets::panels()) names += std::string(names.empty() ? "" : ", ") + p.name;
     return Error{"render: unknown panel \"" + recipe.panel + "\" (expected window, " + names + ")"};
   }
+  if (recipe.output != "png" && recipe.panel != "plots")
+    return Error{"render: ." + recipe.output + " figures are of the plots panel (--panel plots)"};
   const int width = recipe.width * recipe.scale, height = recipe.height * recipe.scale;
   auto context = OsMesaContext::create(width, height);
   if (!context) return context.error();
@@ -98,6 +103,18 @@ Result<RenderOutcome> render_recipe(RenderRequest request) {
   ui->scale = static_cast<float>(recipe.scale);
   ui->headless = true;
   if (recipe.panel != "window") ui->only_panel = recipe.panel;
+  // File > Export figure in a script: the recipe the GUI would render, written to <out folder>/exports/.
+  ui->export_figure = [&](const widgets::ExportChoice& choice) {
+    auto r = widgets::export_recipe(*model, *ui, choice, recipe.width, recipe.height);
+    auto saved = r ? widgets::save_export_recipe(
+                         *r, (std::filesystem::path(png_path).parent_path() / "exports").string(),
+                         std::to_string(outcome.export_recipes.size()))
+                   : Result<std::string>(r.error());
+    if (saved)
+      outcome.export_recipes.push_back(*saved);
+    else
+      model->log().error(saved.error().message);
+  };
   widgets::PanelContext ctx{*model, *ui};
   for (const auto& p : widgets::panels())
     if (p.load_settings && recipe.panel_settings.contains(p.name))
@@ -120,19 +137,27 @@ Result<RenderOutcome> render_recipe(RenderRequest request) {
     (void)widgets::draw_viewer_frame(*model, *ui);
     widgets::end_imgui_frame(width, height);
   }
-  const auto pixels = widgets::read_framebuffer_rgba(width, height);
-  if (Status s = widgets::write_png(png_path, width, height, pixels); !s) return s.error();
+  if (recipe.output == "png") {
+    const auto pixels = widgets::read_framebuffer_rgba(width, height);
+    if (Status s = widgets::write_png(png_path, width, height, pixels); !s) return s.error();
+  } else {  // pdf / eps (+ csv beside) or csv: the plots' data at the step the frames show
+    auto plots = write_plots_figure(recipe, *model, png_path, width, height);
+    if (!plots) return plots.error();
+    outcome.csv_path = plots->csv_path;
+  }
   outcome.width = width;
   outcome.height = height;
   outcome.png_path = png_path;
 
   if (request.write_recipe) {
     // What the image shows: scripted input may have changed the step, selection or parameters.
+    recipe.session_path = model->session_path();  // File > Open in a script may have changed them
+    recipe.database_path = model->database_path();
     recipe.step = model->step();
     recipe.selected_id = model->selected_id();
     recipe.method = model->method();
     recipe.params = model->params();
-    recipe.session_hash = session_hash;
+    recipe.session_hash = widgets::session_content_hash(*model->session());
     recipe.database_hash = model->database()->info.content_hash;
     recipe.panel_settings = nlohmann::json::object();
     for (const auto& p : widgets::panels())

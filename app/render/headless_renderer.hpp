@@ -5,6 +5,7 @@
 // the PNG plus its recipe (with the panels' settings as rendered) beside it.
 
 #include <string>
+#include <vector>
 
 #include "core/common/result.hpp"
 #include "widgets/figure_recipe.hpp"
@@ -12,9 +13,11 @@
 namespace haptoscope::app {
 
 struct RenderOutcome {
-  int width = 0, height = 0;  // pixels written
-  std::string png_path, recipe_path;
-  bool from_cache = false;  // the recognition results came from the session's results table
+  int width = 0, height = 0;                // pixels written
+  std::string png_path, recipe_path;        // png_path: the figure written (.png, .pdf, .eps or .csv)
+  std::string csv_path;                     // plots: the CSV of the data (beside a .pdf/.eps, or the figure)
+  std::vector<std::string> export_recipes;  // File > Export figure in the input script: recipes written
+  bool from_cache = false;                  // the recognition results came from the session's results table
 };
 
 struct RenderRequest {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/cli_args.hpp"
+#include "app/render/figure_output.hpp"
 #include "app/render/headless_renderer.hpp"
 #include "widgets/panel.hpp"
 
@@ -31,16 +32,19 @@ const std::vector<FlagSpec> kRenderFlags = {
     {"params", true, "FILE.json: recognition parameters (keys as in METHOD.md)"},
     {"set", true, "name=value: override one parameter (repeatable)"},
     {"select", true, "ID: the selected hypothesis (default: none, the scene shows the top-1)"},
-    {"out", true, "FILE.png: the image; its recipe is written to FILE.json (required)"},
+    {"out", true,
+     "FILE.png: the image; its recipe is written to FILE.json (required). --panel plots also takes "
+     "FILE.pdf or FILE.eps (vector charts, their data in FILE.csv beside) or FILE.csv (the data alone)"},
     {"input", true, "SCRIPT.json: input actions played before the image is taken (widgets/input_script.hpp)"},
     {"help", false, "this text"},
 };
 constexpr const char* kRenderSynopsis =
     "haptoscope render SESSION --db DB --step K [--panel NAME] [--size WxH] [--scale S] [--method M] "
-    "[--params FILE.json] [--set name=value]... [--select ID] --out FILE.png";
+    "[--params FILE.json] [--set name=value]... [--select ID] --out FILE.png|.pdf|.eps|.csv";
 
 const std::vector<FlagSpec> kFigureFlags = {
-    {"out", true, "FILE.png: where to write (default: the recipe's path with .png)"},
+    {"out", true,
+     "FILE.png|.pdf|.eps|.csv: where to write (default: the recipe's path with its output's extension)"},
     {"help", false, "this text"},
 };
 constexpr const char* kFigureSynopsis = "haptoscope figure RECIPE.json [--out FILE.png]";
@@ -109,8 +113,12 @@ int report(const Result<haptoscope::app::RenderOutcome>& outcome) {
     std::fprintf(stderr, "haptoscope %s\n", outcome.error().message.c_str());
     return 1;
   }
-  std::printf("wrote %s (%dx%d)%s%s\n", outcome->png_path.c_str(), outcome->width, outcome->height,
+  std::printf("wrote %s (%dx%d)%s%s%s%s\n", outcome->png_path.c_str(), outcome->width, outcome->height,
+              outcome->csv_path.empty() || outcome->csv_path == outcome->png_path ? "" : ", its data ",
+              outcome->csv_path == outcome->png_path ? "" : outcome->csv_path.c_str(),
               outcome->recipe_path.empty() ? "" : " and its recipe ", outcome->recipe_path.c_str());
+  for (const std::string& r : outcome->export_recipes)
+    std::printf("export: wrote the recipe %s (haptoscope figure %s renders it)\n", r.c_str(), r.c_str());
   return 0;
 }
 
@@ -137,6 +145,12 @@ int run_render(const std::vector<std::string>& args) {
     std::fprintf(stderr, "haptoscope render: --out FILE.png is required\n");
     return 2;
   }
+  auto output = haptoscope::app::figure_output_of(*out, recipe->panel);
+  if (!output) {
+    std::fprintf(stderr, "haptoscope render: %s\n", output.error().message.c_str());
+    return 2;
+  }
+  recipe->output = *output;
   haptoscope::app::RenderRequest request{*recipe, *out};
   request.session_method = !parsed->has("method");
   if (auto script = parsed->get("input")) request.input_script = *script;
@@ -163,8 +177,14 @@ int run_figure(const std::vector<std::string>& args) {
     std::fprintf(stderr, "haptoscope figure: %s\n", recipe.error().message.c_str());
     return 2;
   }
-  std::string out =
-      parsed->get("out").value_or(std::filesystem::path(recipe_path).replace_extension(".png").string());
+  std::string out = parsed->get("out").value_or(
+      std::filesystem::path(recipe_path).replace_extension("." + recipe->output).string());
+  auto output = haptoscope::app::figure_output_of(out, recipe->panel);
+  if (!output) {
+    std::fprintf(stderr, "haptoscope figure: %s\n", output.error().message.c_str());
+    return 2;
+  }
+  recipe->output = *output;
   const bool write_recipe = haptoscope::widgets::recipe_path_for(out) != recipe_path;
   haptoscope::app::RenderRequest request{*recipe, out};
   request.check_hashes = true;
