@@ -36,6 +36,29 @@ double pose_error_mm(const ViewerModel& model, const recognition::Hypothesis& h,
                                      h.T_world_object);
 }
 
+// The weights' natural logs. Weights near 1 (wt_cont) or tiny (wt_free underflows) all print as "1" or
+// "0" in a few digits; their logs stay apart. ln wt_free comes from the log weight (finite where
+// wt_free underflows to 0): ln weight = ln wt_cont + ln wt_free (Eq 5.1).
+struct LogWeights {
+  double weight = 0.0, wt_cont = 0.0, wt_free = 0.0;
+};
+
+LogWeights log_weights(const recognition::Evaluation& e) {
+  LogWeights l;
+  l.weight = e.log_weight;
+  l.wt_cont = e.wt_cont > 0.0 ? std::log(e.wt_cont) : e.log_weight;
+  l.wt_free = e.log_weight - l.wt_cont;
+  return l;
+}
+
+// Four significant digits of the log (ln wt_cont = -mean contact error, e.g. -0.0006631); the hover
+// shows the weight itself with nine.
+void log_weight_cell(double log_value, double value, const char* what) {
+  if (std::abs(log_value) < 1e-12) log_value = 0.0;  // no "-0"
+  ImGui::Text("%.4g", log_value);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s = %.9g\nln = %.9g", what, value, log_value);
+}
+
 }  // namespace
 
 void draw_hypotheses_panel(PanelContext& ctx) {
@@ -63,13 +86,16 @@ void draw_hypotheses_panel(PanelContext& ctx) {
   }
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders | ImGuiTableFlags_ScrollY |
                                 ImGuiTableFlags_Resizable | ImGuiTableFlags_SizingFixedFit;
+  ImGui::TextDisabled(
+      "weights as natural logs: ln weight = ln wt_cont + ln wt_free; 0 is weight 1, -1 is 0.37 (hover: "
+      "value)");
   if (!ImGui::BeginTable("##hypotheses", 11, flags)) return;
   ImGui::TableSetupScrollFreeze(0, 1);
-  const char* headers[] = {"#",   "object", "weight",  "wt_cont",     "wt_free",          "origin",
-                           "age", "ICP mm", "ICP deg", "pose err mm", "weight over steps"};
+  const char* headers[] = {"#",   "object", "ln weight", "ln wt_cont",  "ln wt_free",          "origin",
+                           "age", "ICP mm", "ICP deg",   "pose err mm", "ln weight over steps"};
   for (const char* h : headers)
-    ImGui::TableSetupColumn(h,
-                            std::string(h) == "weight over steps" ? ImGuiTableColumnFlags_WidthStretch : 0);
+    ImGui::TableSetupColumn(
+        h, std::string(h) == "ln weight over steps" ? ImGuiTableColumnFlags_WidthStretch : 0);
   ImGui::TableHeadersRow();
   const std::size_t rows = std::min<std::size_t>(snap->hypotheses.size(), static_cast<std::size_t>(state.k));
   const std::int64_t truth_rank = snap->metrics ? snap->metrics->true_rank : -1;
@@ -92,12 +118,13 @@ void draw_hypotheses_panel(PanelContext& ctx) {
       ImGui::TextColored(ImVec4(0.4f, 0.9f, 0.45f, 1.0f), "%s", name.c_str());
     else
       ImGui::TextUnformatted(name.c_str());
+    const LogWeights logs = log_weights(h.evaluation);
     ImGui::TableNextColumn();
-    ImGui::Text("%.3g", h.evaluation.weight);
+    log_weight_cell(logs.weight, h.evaluation.weight, "weight (Eq 5.1)");
     ImGui::TableNextColumn();
-    ImGui::Text("%.3g", h.evaluation.wt_cont);
+    log_weight_cell(logs.wt_cont, h.evaluation.wt_cont, "wt_cont (Eq 4.2 / 5.2)");
     ImGui::TableNextColumn();
-    ImGui::Text("%.3g", h.evaluation.wt_free);
+    log_weight_cell(logs.wt_free, h.evaluation.wt_free, "wt_free (Eq 5.4)");
     ImGui::TableNextColumn();
     ImGui::TextUnformatted(recognition::to_string(h.origin));
     ImGui::TableNextColumn();
@@ -116,7 +143,7 @@ void draw_hypotheses_panel(PanelContext& ctx) {
       ImGui::TextDisabled("-");
     ImGui::TableNextColumn();
     std::vector<float> weights;
-    for (const auto& record : tracked.history) weights.push_back(static_cast<float>(record.weight));
+    for (const auto& record : tracked.history) weights.push_back(static_cast<float>(record.log_weight));
     if (weights.size() >= 2)
       ImGui::PlotLines("##spark", weights.data(), static_cast<int>(weights.size()), 0, nullptr, 0.0f, FLT_MAX,
                        ImVec2(std::max(ImGui::GetContentRegionAvail().x, 1.0f), ImGui::GetTextLineHeight()));
