@@ -21,6 +21,7 @@
 #include "core/sim/corrosion.hpp"
 #include "core/sim/grasp.hpp"
 #include "core/sim/gripper.hpp"
+#include "core/sim/pad_press.hpp"
 #include "core/sim/ray_caster.hpp"
 #include "core/sim/scenario_presets.hpp"
 
@@ -35,6 +36,7 @@ using geometry::Vec3;
 constexpr double kCumulativeLeaf = 0.002;  // believed cloud kept for WUC only (m)
 constexpr int kMovableMinContacts = 40;    // METHOD.md §7: valid only with > 40 contact points
 constexpr int kSingleContactPadId = 5;
+constexpr int kDistalPreshapes = 4;       // CloseFingers: distal pre-flexions tried per finger (grasp.hpp)
 constexpr double kSensingRetreat = 0.03;  // single-pad presets: back-off after the first touch (m)     //
                                           // middle finger (2), distal link (1): id = 2 * finger + link
 
@@ -68,8 +70,12 @@ Status validate(const RecordOptions& o) {
 class Explorer {
  public:
   Explorer(Strategy strategy, const RecordOptions& options, const sim::Gripper& gripper,
-           double sensing_retreat)
-      : strategy_(strategy), options_(options), gripper_(gripper), sensing_retreat_(sensing_retreat) {}
+           double sensing_retreat, int rotations_per_placement)
+      : strategy_(strategy),
+        options_(options),
+        gripper_(gripper),
+        sensing_retreat_(sensing_retreat),
+        rotations_(rotations_per_placement) {}
 
   struct Placement {
     Pose T_world_eef;  // wrist pose for CloseFingers
@@ -106,9 +112,9 @@ class Explorer {
       placement_ = approach(wrist_pose(start, -axis, roll(rng)), caster, open, 0.0, "wuc-approach");
     }
     Placement p = *placement_;
-    p.base_rotation = rotate_and_touch_angle(rotation_index_, options_.rotations_per_placement, max_rotation);
+    p.base_rotation = rotate_and_touch_angle(rotation_index_, rotations_, max_rotation);
     if (rotation_index_ > 0) p.action = "rotate-and-touch";
-    rotation_index_ = (rotation_index_ + 1) % options_.rotations_per_placement;
+    rotation_index_ = (rotation_index_ + 1) % rotations_;
     return p;
   }
 
@@ -138,6 +144,7 @@ class Explorer {
   const RecordOptions& options_;
   const sim::Gripper& gripper_;
   double sensing_retreat_;  // m back along the approach after the first touch
+  int rotations_;           // Rotate-and-Touch grasps per WUC wrist pose
   std::optional<Placement> placement_;
   int rotation_index_ = 0;
 };
@@ -231,7 +238,10 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
   }
 
   const sensor::SensorModelParams sensor_model;
-  Explorer explorer(options.strategy, options, gripper, preset->single_contact_pad ? kSensingRetreat : 0.0);
+  // Single-pad presets: Rotate-and-Touch turns fingers 0 and 1 only, which carry no sensing pad there,
+  // so every step is a new WUC wrist pose (the middle finger's pad would repeat its last touch).
+  Explorer explorer(options.strategy, options, gripper, preset->single_contact_pad ? kSensingRetreat : 0.0,
+                    preset->single_contact_pad ? 1 : options.rotations_per_placement);
   Cloud believed_cloud;
   RecordSummary summary;
   std::unique_ptr<sim::RayCaster> caster;
@@ -251,14 +261,33 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
     Rng sensel_rng(derive_seed(seed, kSensel, static_cast<std::uint64_t>(t)));
     sim::CloseFingersOptions close_options;
     close_options.target_compression = 0.75;  // press to just below the signal peak (Fig. 3.4)
+    close_options.distal_preshapes = kDistalPreshapes;
     // Tactile Images are recorded when CloseFingers completes (§3.6).
     sim::GraspOutcome grasp = sim::close_fingers(gripper, start, *caster, placement.T_world_eef,
                                                  preset->sensel_noise, close_options, sensel_rng);
+    Pose T_world_eef_true = placement.T_world_eef;
+    if (preset->single_contact_pad) {
+      // Press the sensing pad onto the surface (sim/pad_press.hpp): the middle finger keeps its
+      // closed angles, the other fingers open while the wrist moves and close again afterwards.
+      sim::GripperState hand = start;
+      const std::size_t f = static_cast<std::size_t>(kSingleContactPadId / 2);
+      hand.proximal[f] = grasp.state.proximal[f];
+      hand.distal[f] = grasp.state.distal[f];
+      Rng press_rng(derive_seed(seed, kPadPress, static_cast<std::uint64_t>(t)));
+      if (const auto pressed = sim::press_pad(gripper, kSingleContactPadId, hand, *caster,
+                                              placement.T_world_eef, sim::PadPressOptions{}, press_rng)) {
+        T_world_eef_true = pressed->T_world_eef;
+        close_options.hold[f] = true;
+        Rng pressed_sensel_rng(derive_seed(seed, kSensel, static_cast<std::uint64_t>(t)));
+        grasp = sim::close_fingers(gripper, pressed->state, *caster, T_world_eef_true, preset->sensel_noise,
+                                   close_options, pressed_sensel_rng);
+      }
+    }
 
     // The robot records where it believes the wrist was: the EEF error enters the recorded poses,
     // not the true contact (METHOD.md §10).
     Rng eef_rng(derive_seed(seed, kEefError, static_cast<std::uint64_t>(t)));
-    const Pose T_world_eef_believed = sim::sample_eef_error(*preset, eef_rng) * placement.T_world_eef;
+    const Pose T_world_eef_believed = sim::sample_eef_error(*preset, eef_rng) * T_world_eef_true;
 
     session::Step step;
     step.index = t;
@@ -290,7 +319,7 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
     for (const Eigen::Vector3f& p : grasp.swept_free_eef) step.free_space.points.push_back(T_believed_f * p);
 
     step.valid = preset->movable ? contacts > kMovableMinContacts : contacts > 0;
-    const session::GroundTruthStep truth{T_world_object, placement.T_world_eef};
+    const session::GroundTruthStep truth{T_world_object, T_world_eef_true};
     if (Status appended = (*writer)->append_step(step, truth); !appended) return appended.error();
 
     believed_cloud = geometry::voxel_grid_filter(believed_cloud, kCumulativeLeaf);

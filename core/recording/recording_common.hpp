@@ -22,6 +22,7 @@ enum Purpose : std::uint64_t {
   kObjectMotion = 5,
   kGains = 6,
   kCorrosion = 7,
+  kPadPress = 8,
 };
 
 [[nodiscard]] sim::Mesh transform_mesh(const sim::Mesh& mesh, const geometry::Pose& T);

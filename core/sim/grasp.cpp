@@ -21,6 +21,7 @@ constexpr double kFullCompression = 1.0 - 1e-9;  // a step reaching this is undo
 constexpr double kBodyProbeSpacing = 0.006;      // surface samples of the link boxes for contact tests (m)
 constexpr double kApproachBackOff = 1e-5;        // stop this short of the first touch (m): zero compression
 constexpr double kContactThreshold = 0.1;        // §3.3, for GraspOutcome::contact_sensels
+constexpr double kPreshapeContactCompression = 0.05;  // a sensel counts as touching for the pre-shape choice
 
 // Contact and penetration tests of the links of one gripper at a fixed wrist pose.
 class LinkProbe {
@@ -37,10 +38,14 @@ class LinkProbe {
     }
   }
 
-  [[nodiscard]] double max_compression(int pad_id, const GripperState& state) const {
+  [[nodiscard]] std::vector<double> compressions(int pad_id, const GripperState& state) const {
     const sensor::SensorLayout& layout = gripper_.pads()[static_cast<std::size_t>(pad_id)];
-    const std::vector<double> c =
-        pad_compressions_within(layout, T_world_eef_ * gripper_.T_eef_pad(pad_id, state), object_, bounds_);
+    return pad_compressions_within(layout, T_world_eef_ * gripper_.T_eef_pad(pad_id, state), object_,
+                                   bounds_);
+  }
+
+  [[nodiscard]] double max_compression(int pad_id, const GripperState& state) const {
+    const std::vector<double> c = compressions(pad_id, state);
     return c.empty() ? 0.0 : *std::max_element(c.begin(), c.end());
   }
 
@@ -124,7 +129,7 @@ class SweptVolume {
 // successively towards the object till there is contact"). A step is taken only when no moving pad would
 // bottom out and no moving link would penetrate; the joint stops once a moving pad reaches the target.
 void close_joint(int finger, bool distal, const Gripper& gripper, const LinkProbe& probe,
-                 const CloseFingersOptions& options, SweptVolume& swept, GripperState& state) {
+                 const CloseFingersOptions& options, SweptVolume* swept, GripperState& state) {
   const std::size_t f = static_cast<std::size_t>(finger);
   const GripperGeometry& g = gripper.geometry();
   const double limit = distal ? g.distal_max : g.proximal_max;
@@ -142,9 +147,52 @@ void close_joint(int finger, bool distal, const Gripper& gripper, const LinkProb
       deepest = std::max(deepest, c);
     }
     state = candidate;
-    for (int link = first_link; link < 2; ++link) swept.add_link(finger, link, state);
+    if (swept != nullptr)
+      for (int link = first_link; link < 2; ++link) swept->add_link(finger, link, state);
     if (deepest >= options.target_compression) return;
   }
+}
+
+// Sensels of a finger's two pads over the contact compression (noiseless), to compare pre-shapes.
+int finger_contacts(int finger, const LinkProbe& probe, const GripperState& state) {
+  int n = 0;
+  for (int link = 0; link < 2; ++link)
+    for (double c : probe.compressions(2 * finger + link, state))
+      n += c > kPreshapeContactCompression ? 1 : 0;
+  return n;
+}
+
+// CloseFingers of one finger: with distal_preshapes > 1, the distal joint is first flexed to each of
+// that many angles evenly spread over [its start, distal_max] (the first is the start angle itself),
+// then the proximal and the distal joint close as usual; the pre-shape whose pads touch most wins
+// (ties: the smaller angle). A pre-shape whose links penetrate at the start is skipped. Only the
+// chosen closing is swept into the free space.
+void close_finger(int finger, const Gripper& gripper, const LinkProbe& probe,
+                  const CloseFingersOptions& options, SweptVolume& swept, GripperState& state) {
+  const std::size_t f = static_cast<std::size_t>(finger);
+  const int shapes = std::max(1, options.distal_preshapes);
+  double chosen = state.distal[f];
+  if (shapes > 1) {
+    int best = -1;
+    const double lo = state.distal[f], hi = gripper.geometry().distal_max;
+    for (int k = 0; k < shapes; ++k) {
+      GripperState trial = state;
+      trial.distal[f] = lo + (hi - lo) * k / (shapes - 1);
+      if (probe.penetrates(finger, 0, trial) || probe.penetrates(finger, 1, trial)) continue;
+      close_joint(finger, /*distal=*/false, gripper, probe, options, nullptr, trial);
+      close_joint(finger, /*distal=*/true, gripper, probe, options, nullptr, trial);
+      const int n = finger_contacts(finger, probe, trial);
+      if (n > best) {
+        best = n;
+        chosen = lo + (hi - lo) * k / (shapes - 1);
+      }
+    }
+  }
+  // The executed motion: flex the distal joint to the pre-shape, then close.
+  state.distal[f] = chosen;
+  swept.add_finger(finger, state);
+  close_joint(finger, /*distal=*/false, gripper, probe, options, &swept, state);
+  close_joint(finger, /*distal=*/true, gripper, probe, options, &swept, state);
 }
 
 }  // namespace
@@ -191,8 +239,8 @@ GraspOutcome close_fingers(const Gripper& gripper, const GripperState& start, co
   outcome.state = start;
   for (int finger = 0; finger < 3; ++finger) swept.add_finger(finger, outcome.state);
   for (int finger = 0; finger < 3; ++finger) {
-    close_joint(finger, /*distal=*/false, gripper, probe, options, swept, outcome.state);
-    close_joint(finger, /*distal=*/true, gripper, probe, options, swept, outcome.state);
+    if (options.hold[static_cast<std::size_t>(finger)]) continue;
+    close_finger(finger, gripper, probe, options, swept, outcome.state);
   }
   outcome.swept_free_eef = swept.take();
 

@@ -2,6 +2,7 @@
 // Grasping behaviours in simulation (§3.6): approach until contact, CloseFingers, OpenFingers.
 // All poses here are TRUE poses; the recorder applies the EEF error to what it records.
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -17,6 +18,9 @@ struct CloseFingersOptions {
   double target_compression = 0.5;    // a link stops when its deepest sensel reaches this compression
   double joint_step = 0.01;           // rad per closing increment
   double free_space_spacing = 0.008;  // sample spacing of the swept link volume (m)
+  std::array<bool, 3> hold{};         // fingers that keep their start angles (still sweep free space)
+  int distal_preshapes = 1;           // > 1: try that many distal pre-flexions per finger, keep the one
+                                      // whose pads touch most (a finger rolling its pads onto the surface)
 };
 
 struct GraspOutcome {

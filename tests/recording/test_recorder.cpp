@@ -125,6 +125,39 @@ TEST_F(RecorderTest, EefErrorIsInTheBelievedPoseNotInTheContact) {
   EXPECT_GT(believed_off / n, 0.005);  // the 1 cm per-axis EEF error (mean norm ~1.6 cm)
 }
 
+// Underwater: the sensing pad is pressed onto the surface each step (sim/pad_press.hpp). The cube's
+// 8 x 8 cm faces are larger than the 60 x 30 mm pad, so a press in the middle of a face compresses
+// all 72 sensels (a flat face parallel to the pad, pressed to 75 % at its deepest sensel, compresses
+// every sensel; tests/sim/test_pad_press.cpp), and one centred near an edge keeps the part on the
+// face. WUC also aims at edges and corners, and a press whose pose would drive a link into the cube
+// is refused (the grazing grasp is kept), so not every step is a full patch: the floor asks for a
+// third of the steps with half a pad or more and 20 sensels per step on average (the unpressed rigid
+// pad gave about 5 per step: a line along its touching edge).
+TEST_F(RecorderTest, UnderwaterStepsPressAPatchOfTensOfSensels) {
+  auto o = options("underwater", "p.hsession", 12);
+  const auto s = record_and_read(o);
+  ASSERT_EQ(s.steps.size(), 12u);
+  const sensor::SensorModelParams model;
+  int patches = 0, total = 0;
+  for (const auto& step : s.steps) {
+    ASSERT_EQ(step.images.size(), 1u);
+    const auto points = sensor::contact_points_world(step.images[0], s.sensors[0], model);
+    const int n = static_cast<int>(points.size());
+    total += n;
+    patches += n >= 36 ? 1 : 0;
+  }
+  EXPECT_GE(patches, 4) << "steps with at least half the pad in contact";
+  EXPECT_GE(total, 12 * 20);
+  // Determinism per seed with the press.
+  auto again = o;
+  again.out_path = (dir_ / "p2.hsession").string();
+  const auto s2 = record_and_read(again);
+  for (std::size_t t = 0; t < s.steps.size(); ++t) {
+    EXPECT_EQ(s.steps[t].images[0].signals, s2.steps[t].images[0].signals);
+    EXPECT_TRUE(s.steps[t].T_world_eef.isApprox(s2.steps[t].T_world_eef, 0.0));
+  }
+}
+
 TEST_F(RecorderTest, BadInputsAreReported) {
   auto o = options("ground", "x.hsession");
   o.mesh_path = (dir_ / "missing.stl").string();
