@@ -1,0 +1,250 @@
+// Viewer budgets (issue 5 §6), measured on the real frame code (draw_viewer_frame: menu and every
+// panel of the default layout, VTK views included) in an OSMesa context at 1600x1000:
+//   1. frame time while the engine re-runs (p50/p95; budget p95 <= 33 ms), the view following the
+//      newest computed step as results arrive (each new step rebuilds the 3-D layers). Baseline in the
+//      same run: the same window with the engine idle on the last step (results from the cache), so
+//      the ratio is what the worker thread and the rebuilds cost the GUI thread. Also: playing through
+//      the cached steps (a layer rebuild every frame).
+//   2. parameter change to the first updated step on screen (budget <= 0.5 s): set_params() with a
+//      new value (a new parameter hash: no cache), frames until a frame shows the new run's step.
+//   3. open session to first frame (budget <= 1 s): open_session() (database already open) to the
+//      first drawn frame, and to the first frame showing results, for a session without stored
+//      results (engine starts) and one with them (served from the cache).
+// Input: a 40-step WUC session (ground preset, six hi-res pads) recorded here, free space shown, and
+// a four-object database built here. A frame is timed from begin_imgui_frame() to glFinish().
+// Usage: bench_viewer_frame [OBJECT] (default hex_nut; an asset name from assets/manifest.json)
+
+#include <GL/glew.h>  // glFinish (GL/osmesa.h stays in osmesa_context.cpp)
+#include <imgui.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/render/osmesa_context.hpp"
+#include "core/assets/manifest.hpp"
+#include "core/database/database_build.hpp"
+#include "core/recording/recorder.hpp"
+#include "widgets/imgui_renderer.hpp"
+#include "widgets/panel.hpp"
+#include "widgets/viewer_frame.hpp"
+#include "widgets/viewer_model.hpp"
+#include "widgets/viewer_ui.hpp"
+
+namespace {
+
+using namespace haptoscope;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kWidth = 1600, kHeight = 1000;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+[[noreturn]] void die(const std::string& message) {
+  std::fprintf(stderr, "bench_viewer_frame: %s\n", message.c_str());
+  std::exit(1);
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, p * (v.size() - 1) + 0.5))];
+}
+
+// One viewer: model, UI state, ImGui frames into the OSMesa buffer.
+struct Viewer {
+  widgets::ViewerModel model;
+  widgets::ViewerUi ui;
+  Viewer() {
+    ui.headless = true;
+    widgets::PanelContext ctx{model, ui};
+    widgets::load_scene_settings(ctx, {{"layers", {{"free_space", true}}}});  // free-space voxels shown
+  }
+  double frame() {  // ms
+    const auto t0 = Clock::now();
+    widgets::begin_imgui_frame();
+    (void)widgets::draw_viewer_frame(model, ui);
+    widgets::end_imgui_frame(kWidth, kHeight);
+    glFinish();
+    return ms_since(t0);
+  }
+};
+
+void record(const std::string& object, const std::string& path) {
+  auto manifest = assets::load_manifest(assets::default_manifest_path());
+  if (!manifest) die(manifest.error().message);
+  auto entry = assets::find_object(*manifest, object);
+  if (!entry) die(entry.error().message);
+  recording::RecordOptions o;
+  o.mesh_path = entry->file;
+  if (!sim::parse_units(entry->units, o.mesh_options.units)) die("units of " + object + ": " + entry->units);
+  o.mesh_options.fit_max_length = entry->fit_max_length;
+  o.preset = "ground";
+  o.strategy = recording::Strategy::wuc;
+  o.steps = 40;
+  o.pad_kind = sensor::PadKind::hi_res;
+  o.seed = 11;
+  o.out_path = path;
+  o.overwrite = true;
+  auto summary = recording::record_session(o);
+  if (!summary) die(summary.error().message);
+  std::printf("session: %s, 40 steps WUC, ground, 6 hi-res pads: %d contact sensels, recorded in %.1f s\n",
+              object.c_str(), summary->contact_points, summary->seconds);
+}
+
+void build_database(const std::string& object, const std::string& path) {
+  auto inputs = database::inputs_from_manifest(assets::default_manifest_path());
+  if (!inputs) die(inputs.error().message);
+  std::vector<database::BuildInput> chosen;
+  for (const auto& in : *inputs)
+    if (in.name == object || in.name == "hex_nut" || in.name == "cuboid" || in.name == "sphere_r5" ||
+        in.name == "cylinder_r3_h10")
+      chosen.push_back(in);
+  const auto t0 = Clock::now();
+  auto built = database::build_database(chosen, database::DatabaseParams{}, path);
+  if (!built) die(built.error().message);
+  std::printf("database: %zu objects, built in %.1f s\n", chosen.size(), ms_since(t0) / 1000.0);
+}
+
+// Frames until `done` (after the frame) or `max_frames`; returns the frame times.
+template <class Done>
+std::vector<double> frames_until(Viewer& v, Done done, int max_frames) {
+  std::vector<double> times;
+  for (int i = 0; i < max_frames; ++i) {
+    times.push_back(v.frame());
+    if (done()) break;
+  }
+  return times;
+}
+
+void print_times(const char* what, const std::vector<double>& t) {
+  std::printf("  %-58s %4zu frames  p50 %6.1f ms  p95 %6.1f ms  max %6.1f ms\n", what, t.size(),
+              percentile(t, 0.5), percentile(t, 0.95),
+              t.empty() ? 0.0 : *std::max_element(t.begin(), t.end()));
+}
+
+struct OpenTimes {
+  double first_frame_ms = 0, first_results_ms = 0;
+  bool from_cache = false;
+};
+
+OpenTimes open_session_timed(Viewer& v, const std::string& session) {
+  OpenTimes t;
+  const auto t0 = Clock::now();
+  if (Status s = v.model.open_session(session); !s) die(s.error().message);
+  v.frame();
+  t.first_frame_ms = ms_since(t0);
+  for (int i = 0; i < 100000 && !v.model.current(); ++i) v.frame();
+  t.first_results_ms = ms_since(t0);
+  t.from_cache = v.model.run_summary().from_cache;
+  return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string object = argc > 1 ? argv[1] : "hex_nut";
+  const fs::path dir = fs::temp_directory_path() / "bench_viewer_frame";
+  fs::create_directories(dir);
+  const std::string session = (dir / "session.hsession").string(), db = (dir / "objects.hdb").string();
+  record(object, session);
+  build_database(object, db);
+
+  auto context = app::OsMesaContext::create(kWidth, kHeight);
+  if (!context) die(context.error().message);
+  widgets::create_imgui_context({1.0f, ""});
+  if (Status s = widgets::init_gl_renderer(); !s) die(s.error().message);
+  ImGui::GetIO().DisplaySize = ImVec2(kWidth, kHeight);
+  ImGui::GetIO().DeltaTime = 1.0f / 60.0f;
+
+  {
+    // 3. Open to first frame: no stored results (the engine starts), then with them (the cache).
+    auto cold = std::make_unique<Viewer>();
+    if (Status s = cold->model.open_database(db); !s) die(s.error().message);
+    const OpenTimes no_results = open_session_timed(*cold, session);
+    const auto run0 = Clock::now();
+    cold->model.wait_for_run();
+    const double run_s = ms_since(run0) / 1000.0 + no_results.first_results_ms / 1000.0;
+    cold.reset();
+    auto warm = std::make_unique<Viewer>();
+    if (Status s = warm->model.open_database(db); !s) die(s.error().message);
+    const OpenTimes cached = open_session_timed(*warm, session);
+    warm->model.wait_for_run();
+    const int last = warm->model.steps() - 1;
+    warm->model.set_step(last);
+    warm->frame();
+    const auto& snap = warm->model.current();
+    if (!snap) die("no results at the last step");
+    std::printf("step %d: %zu contact points (cumulative), %zu free-space points shown; full run %.1f s\n",
+                last, snap->cumulative_cloud.size(), snap->free_space_cloud.size(), run_s);
+
+    // 1. Frame times. Baseline: engine idle, last step (cached results).
+    std::printf("frame time at %dx%d (whole window, OSMesa llvmpipe):\n", kWidth, kHeight);
+    const std::vector<double> idle = frames_until(
+        *warm, [] { return false; }, 120);
+    print_times("engine idle, last step (baseline)", idle);
+    std::vector<double> playing;
+    for (int k = 0; k <= last; ++k) {
+      warm->model.set_step(k);
+      playing.push_back(warm->frame());
+    }
+    print_times("engine idle, a new step every frame (layers rebuilt)", playing);
+
+    // The engine re-runs (new parameter hash), the view follows the newest computed step.
+    recognition::RecognitionParams changed = warm->model.params();
+    changed.num_triplets += 1;
+    warm->model.set_params(changed);
+    std::vector<double> rerun;
+    while (warm->model.engine_running() && rerun.size() < 5000) {
+      if (warm->model.published() > 0) warm->model.set_step(warm->model.published() - 1);
+      rerun.push_back(warm->frame());
+    }
+    print_times("engine re-running, view follows the newest step", rerun);
+    const double p95_idle = percentile(idle, 0.95), p95_rerun = percentile(rerun, 0.95);
+    std::printf("  re-running / idle p95: %.2fx; budget p95 <= 33 ms: %s (%.1f ms)\n",
+                p95_idle > 0 ? p95_rerun / p95_idle : 0.0, p95_rerun <= 33.0 ? "met" : "NOT met", p95_rerun);
+
+    // 2. Parameter change to the first updated step on screen (step 0 shown; each value is new).
+    warm->model.set_step(0);
+    warm->model.wait_for_run();
+    warm->frame();
+    std::vector<double> latency;
+    for (int i = 0; i < 5; ++i) {
+      const auto before = warm->model.current();
+      changed.num_triplets += 1;
+      const auto t0 = Clock::now();
+      warm->model.set_params(changed);
+      (void)frames_until(
+          *warm, [&] { return warm->model.current() && warm->model.current() != before; }, 100000);
+      latency.push_back(ms_since(t0));
+      warm->model.cancel_engine();
+    }
+    std::printf("parameter change to the first updated step on screen (5 changes of num_triplets):\n");
+    std::printf("  p50 %.0f ms  max %.0f ms; budget <= 500 ms: %s\n", percentile(latency, 0.5),
+                *std::max_element(latency.begin(), latency.end()),
+                *std::max_element(latency.begin(), latency.end()) <= 500.0 ? "met" : "NOT met");
+
+    std::printf("open session to first frame (database open):\n");
+    std::printf(
+        "  no stored results: first frame %.0f ms, first results on screen %.0f ms (step 0 computed)\n",
+        no_results.first_frame_ms, no_results.first_results_ms);
+    std::printf("  stored results:    first frame %.0f ms, first results on screen %.0f ms (%s)\n",
+                cached.first_frame_ms, cached.first_results_ms,
+                cached.from_cache ? "from the cache" : "computed");
+    std::printf("  budget <= 1000 ms to the first frame: %s\n",
+                std::max(no_results.first_frame_ms, cached.first_frame_ms) <= 1000.0 ? "met" : "NOT met");
+    warm.reset();
+  }
+  widgets::shutdown_gl_renderer();
+  widgets::destroy_imgui_context();
+  fs::remove_all(dir);
+  return 0;
+}
