@@ -13,6 +13,8 @@
 #include "core/assets/manifest.hpp"
 #include "core/database/database.hpp"
 #include "core/database/database_build.hpp"
+#include "core/database/part_store.hpp"
+#include "core/parts/part_db_build.hpp"
 
 namespace haptoscope::app {
 
@@ -29,12 +31,13 @@ const std::vector<FlagSpec> kBuildFlags = {
     {"jobs", true, "N: objects built in parallel (default 2)"},
     {"out", true, "DB: the database file to write or update (required)"},
     {"quiet", false, "no progress, only the summary"},
+    {"parts", false, "also build the part database (thesis 9.2, docs/parts.md) into DB's parts table"},
     {"help", false, "this text"},
 };
 constexpr const char* kBuildSynopsis =
     "haptoscope db build [--manifest FILE] [MESH_OR_DIR...] [--units m|cm|mm] [--fit-max-length L] [--jobs "
     "N] "
-    "--out DB";
+    "--out DB [--parts]";
 
 const std::vector<FlagSpec> kInfoFlags = {
     {"json", false, "print one JSON object instead of text"},
@@ -140,10 +143,32 @@ void print_summary(const database::BuildSummary& s, double coverage_target) {
   for (const ObjectReport& r : s.objects)
     if (r.status != ObjectStatus::failed && r.coverage_of_reachable < coverage_target)
       std::printf(
-          "warning: %s: coverage of the reachable surface %.1f %% is below the %.0f %% target (raw coverage %.1f "
+          "warning: %s: coverage of the reachable surface %.1f %% is below the %.0f %% target (raw coverage "
+          "%.1f "
           "%%, reachable %.1f %%)\n",
           r.name.c_str(), 100.0 * r.coverage_of_reachable, 100.0 * coverage_target, 100.0 * r.coverage,
           100.0 * r.reachable);
+}
+
+// --parts: the parts of every object from its mesh (docs/parts.md), written into the parts table.
+int build_parts(const std::string& out, const std::vector<database::BuildInput>& inputs, bool quiet) {
+  const parts::PartBuildParams params;
+  if (!quiet)
+    std::printf("\n%-24s %6s %6s %9s %8s %8s\n", "object", "edges", "parts", "dense", "sparse", "time s");
+  auto reports = parts::build_database_parts(out, inputs, params, [&](const parts::PartsBuildReport& r) {
+    if (!quiet)
+      std::printf("%-24s %6zu %6zu %9zu %8zu %8.2f\n", r.object.c_str(), r.edges, r.parts, r.dense, r.sparse,
+                  r.seconds);
+    std::fflush(stdout);
+  });
+  if (!reports) {
+    std::fprintf(stderr, "haptoscope: db build --parts failed: %s\n", reports.error().message.c_str());
+    return 1;
+  }
+  std::size_t n = 0;
+  for (const auto& r : *reports) n += r.parts;
+  std::printf("%zu parts of %zu objects -> %s (parts table)\n", n, reports->size(), out.c_str());
+  return 0;
 }
 
 int run_build(const std::vector<std::string>& args) {
@@ -215,6 +240,7 @@ int run_build(const std::vector<std::string>& args) {
                  summary->objects.size(), out->c_str());
     return 1;
   }
+  if (a->has("parts")) return build_parts(*out, inputs, a->has("quiet"));
   return 0;
 }
 
@@ -260,6 +286,23 @@ nlohmann::ordered_json info_json(const database::DatabaseInfo& info) {
   return j;
 }
 
+// The parts table (docs/parts.md): one row per part, or an empty list for a database without parts.
+nlohmann::ordered_json parts_json(const database::PartsSummary& summary) {
+  nlohmann::ordered_json j;
+  j["params"] = summary.params_json.empty()
+                    ? nlohmann::ordered_json(nullptr)
+                    : nlohmann::ordered_json::parse(summary.params_json, nullptr, false);
+  j["parts"] = nlohmann::ordered_json::array();
+  for (const auto& r : summary.rows)
+    j["parts"].push_back({{"object", r.object_name},
+                          {"part_index", r.part_index},
+                          {"kind", r.kind},
+                          {"edge_points", r.edge_points},
+                          {"dense_points", r.dense_points},
+                          {"sparse_points", r.sparse_points}});
+  return j;
+}
+
 int run_info(const std::vector<std::string>& args) {
   auto a = parse_args(args, kInfoFlags, "db info");
   if (!a) {
@@ -275,8 +318,15 @@ int run_info(const std::vector<std::string>& args) {
     std::fprintf(stderr, "haptoscope: %s\n", info.error().message.c_str());
     return 1;
   }
+  auto parts = database::read_parts_summary(a->positional[0]);
+  if (!parts) {
+    std::fprintf(stderr, "haptoscope: %s\n", parts.error().message.c_str());
+    return 1;
+  }
   if (a->has("json")) {
-    std::printf("%s\n", info_json(*info).dump(2).c_str());
+    nlohmann::ordered_json j = info_json(*info);
+    j["parts"] = parts_json(*parts);
+    std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
   std::printf("database      %s (format %d, built by haptoscope %s)\n", info->path.c_str(),
@@ -299,6 +349,15 @@ int run_info(const std::vector<std::string>& args) {
   }
   print_coverage_legend(info->params.coverage_target);
   std::printf("\n%zu objects, %zu fine points, %zu features\n", info->objects.size(), fine, features);
+  if (parts->rows.empty()) {
+    std::printf("parts: none (haptoscope db build ... --out %s --parts builds them)\n", info->path.c_str());
+    return 0;
+  }
+  std::printf("\n%-28s %-6s %8s %8s %8s\n", "part", "kind", "edge", "dense", "sparse");
+  for (const auto& r : parts->rows)
+    std::printf("%-28s %-6s %8zu %8zu %8zu\n", (r.object_name + "#" + std::to_string(r.part_index)).c_str(),
+                r.kind.c_str(), r.edge_points, r.dense_points, r.sparse_points);
+  std::printf("%zu parts; parameters %s\n", parts->rows.size(), parts->params_json.c_str());
   return 0;
 }
 

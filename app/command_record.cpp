@@ -7,6 +7,7 @@
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
+#include "app/record_parts_feedback.hpp"
 #include "core/assets/manifest.hpp"
 #include "core/recording/recorder.hpp"
 
@@ -29,6 +30,7 @@ const std::vector<FlagSpec> kRecordFlags = {
     {"pose", true, "random|x,y,z,rx,ry,rz: initial object pose in m and rad (default random)"},
     {"out", true, "FILE: the session file to write (required)"},
     {"force", false, "overwrite an existing output file"},
+    {"db", true, "DB: edge-following: the part recogniser (DB built with --parts) steers the exploration"},
     {"quiet", false, "no progress lines"},
     {"help", false, "this text"},
 };
@@ -37,7 +39,7 @@ constexpr const char* kSynopsis =
     "haptoscope record (--mesh FILE [--units m|cm|mm] [--fit-max-length L] | --object NAME) --preset P "
     "[--strategy random-grasps|wuc|edge-following] [--steps N] [--sensor standard|hi-res] [--motion-cm S] "
     "[--seed S] "
-    "[--pose random|x,y,z,rx,ry,rz] --out FILE [--force]";
+    "[--pose random|x,y,z,rx,ry,rz] [--db DB] --out FILE [--force]";
 
 std::string joined_command_line(const std::vector<std::string>& args) {
   std::string line = "haptoscope record";
@@ -142,6 +144,18 @@ int run_record(const std::vector<std::string>& args) {
   if (!options) {
     std::fprintf(stderr, "haptoscope: %s\n", options.error().message.c_str());
     return 2;
+  }
+  if (auto db = parsed->get("db")) {  // the closed loop (app/record_parts_feedback.cpp)
+    if (options->strategy != recording::Strategy::edge_following) {
+      std::fprintf(stderr, "haptoscope: --db: only with --strategy edge-following\n");
+      return 2;
+    }
+    auto source = parts_request_source(*db, options->seed);
+    if (!source) {
+      std::fprintf(stderr, "haptoscope: %s\n", source.error().message.c_str());
+      return 2;
+    }
+    options->request_source = std::move(*source);
   }
   const bool quiet = parsed->has("quiet");
   std::printf("recording %s (%s, %s, %d steps, seed %llu) -> %s\n",

@@ -115,7 +115,11 @@ void print_step_line(const engine::StepResult& r, bool has_gt, int top) {
 
 }  // namespace
 
+int run_run_parts(const std::vector<std::string>& args);  // app/command_run_parts.cpp
+
 int run_run(const std::vector<std::string>& args) {
+  for (std::size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == "--method" && args[i + 1] == "parts") return run_run_parts(args);
   auto parsed = parse_args(args, kRunFlags, "run");
   if (!parsed) {
     std::fprintf(stderr, "haptoscope %s\n", parsed.error().message.c_str());
