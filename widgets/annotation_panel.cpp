@@ -1,5 +1,6 @@
 // Annotations panel (issue 7): banners (read-only, results stale with a re-run button), undo/redo
-// (buttons, Edit menu, Ctrl+Z / Ctrl+Shift+Z), then the sections of annotation_sections.hpp.
+// buttons, then the sections of annotation_sections.hpp. The Edit menu and Ctrl+Z / Ctrl+Shift+Z work
+// in the whole viewer (annotation_actions.cpp).
 
 #include <imgui.h>
 
@@ -21,27 +22,6 @@ void undo(PanelContext& ctx) {
 void redo(PanelContext& ctx) {
   const auto* store = ctx.model.annotations();
   if (store && !store->read_only() && store->can_redo()) (void)ctx.model.redo_annotation();
-}
-
-void apply_undo_shortcuts(PanelContext& ctx) {
-  const ImGuiIO& io = ImGui::GetIO();
-  if (io.WantTextInput || !io.KeyCtrl) return;  // text fields keep their own Ctrl+Z
-  if (ImGui::IsKeyPressed('Z', false)) io.KeyShift ? redo(ctx) : undo(ctx);
-  if (ImGui::IsKeyPressed('Y', false)) redo(ctx);
-}
-
-void draw_edit_menu(PanelContext& ctx) {
-  if (!ctx.ui.only_panel.empty() || !ImGui::BeginMainMenuBar()) return;  // appends to the viewer's menu
-  if (ImGui::BeginMenu("Edit")) {
-    const auto* store = ctx.model.annotations();
-    const bool editable = store && !store->read_only();
-    const std::string u = "Undo " + (store ? store->undo_description().value_or("") : "");
-    const std::string r = "Redo " + (store ? store->redo_description().value_or("") : "");
-    if (ImGui::MenuItem(u.c_str(), "Ctrl+Z", false, editable && store->can_undo())) undo(ctx);
-    if (ImGui::MenuItem(r.c_str(), "Ctrl+Shift+Z", false, editable && store->can_redo())) redo(ctx);
-    ImGui::EndMenu();
-  }
-  ImGui::EndMainMenuBar();
 }
 
 void draw_banners(PanelContext& ctx) {
@@ -90,7 +70,6 @@ void apply_annotation_edit(PanelContext& ctx, annotation::Edit edit) {
 }
 
 void draw_annotation_panel(PanelContext& ctx) {
-  draw_edit_menu(ctx);
   if (!ctx.model.session()) {
     ImGui::TextDisabled("Open a session (File > Open session) to annotate it.");
     return;
@@ -99,7 +78,6 @@ void draw_annotation_panel(PanelContext& ctx) {
     ImGui::TextDisabled("The session's annotations could not be opened (see the log).");
     return;
   }
-  apply_undo_shortcuts(ctx);
   draw_banners(ctx);
   draw_history_buttons(ctx);
   ImGui::Text("Step %d of %d", ctx.model.step(), ctx.model.steps());

@@ -37,6 +37,8 @@ void note_item(const std::string& id) {
   items()[id] = {a.x, a.y, b.x, b.y};
 }
 
+void note_rect(const std::string& id, const ItemRect& rect) { items()[id] = rect; }
+
 const std::map<std::string, ItemRect>& noted_items() { return items(); }
 
 Result<std::vector<InputAction>> load_input_script(const std::string& path) {
@@ -57,10 +59,33 @@ Result<std::vector<InputAction>> load_input_script(const std::string& path) {
     const std::string where = path + ": action " + std::to_string(i);
     if (!a.is_object()) return Error{where + ": expected an object"};
     InputAction act;
-    if (a.contains("click")) {
-      if (!a["click"].is_string()) return Error{where + ": click: expected an item name"};
-      act.kind = InputAction::Kind::click;
-      act.item = a["click"].get<std::string>();
+    if (a.contains("click") || a.contains("drag")) {
+      const bool drag = a.contains("drag");
+      const char* what = drag ? "drag" : "click";
+      if (!a[what].is_string()) return Error{where + ": " + what + ": expected an item name"};
+      act.kind = drag ? InputAction::Kind::drag : InputAction::Kind::click;
+      act.item = a[what].get<std::string>();
+      if (a.contains("at")) {
+        const auto& p = a["at"];
+        if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+          return Error{where + ": at: expected [u, v], fractions of the item's width and height"};
+        act.at_u = p[0].get<float>();
+        act.at_v = p[1].get<float>();
+      }
+      if (a.contains("button")) {
+        if (!a["button"].is_string() || (a["button"] != "left" && a["button"] != "right"))
+          return Error{where + ": button: expected \"left\" or \"right\""};
+        act.button = a["button"] == "right" ? 1 : 0;
+      }
+      if (drag) {
+        const auto& by = a.value("by", nlohmann::json());
+        if (!by.is_array() || by.size() != 2 || !by[0].is_number() || !by[1].is_number())
+          return Error{where + ": by: expected [dx, dy], the move in pixels"};
+        act.x = by[0].get<float>();
+        act.y = by[1].get<float>();
+        act.steps = a.value("steps", 4);
+        if (act.steps < 1 || act.steps > 1000) return Error{where + ": steps: expected an integer 1..1000"};
+      }
     } else if (a.contains("click_at")) {
       const auto& p = a["click_at"];
       if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
@@ -86,7 +111,7 @@ Result<std::vector<InputAction>> load_input_script(const std::string& path) {
       act.kind = InputAction::Kind::frames;
       act.frames = a["frames"].get<int>();
     } else {
-      return Error{where + ": expected one of click, click_at, key, text, frames"};
+      return Error{where + ": expected one of click, drag, click_at, key, text, frames"};
     }
     out.push_back(std::move(act));
   }
@@ -98,8 +123,15 @@ Status InputPlayer::before_frame(ImGuiIO& io) {
     --idle_left_;
     return ok_status();
   }
+  if (phase_ == 3) {  // a drag: the pointer moves with the button held, then phase 2 releases
+    const InputAction& act = actions_[next_ - 1];
+    io.MousePos.x += act.x / static_cast<float>(act.steps);
+    io.MousePos.y += act.y / static_cast<float>(act.steps);
+    if (--moves_left_ == 0) phase_ = 2;
+    return ok_status();
+  }
   if (phase_ == 2) {  // release what the last frame pressed, then let one frame see the release
-    io.MouseDown[0] = false;
+    io.MouseDown[0] = io.MouseDown[1] = false;
     if (pending_key_ >= 0) io.KeysDown[pending_key_] = false;
     io.KeysDown[kGlfwLeftControl] = io.KeysDown[kGlfwLeftShift] = false;
     io.KeyCtrl = io.KeyShift = false;
@@ -117,10 +149,15 @@ Status InputPlayer::before_frame(ImGuiIO& io) {
       io.KeysDown[kGlfwLeftShift] = act.shift;
       io.KeysDown[act.key] = true;
       pending_key_ = act.key;
-    } else {
+      phase_ = 2;
+    } else if (act.kind == InputAction::Kind::drag) {
       io.MouseDown[0] = true;
+      moves_left_ = act.steps;
+      phase_ = 3;
+    } else {
+      io.MouseDown[act.kind == InputAction::Kind::click ? act.button : 0] = true;
+      phase_ = 2;
     }
-    phase_ = 2;
     return ok_status();
   }
   if (next_ >= actions_.size()) return ok_status();
@@ -133,14 +170,16 @@ Status InputPlayer::before_frame(ImGuiIO& io) {
       io.AddInputCharactersUTF8(act.text.c_str());
       idle_left_ = 1;
       return ok_status();
-    case InputAction::Kind::click: {
+    case InputAction::Kind::click:
+    case InputAction::Kind::drag: {
       auto it = items().find(act.item);
       if (it == items().end()) {
         std::string known;
         for (const auto& [name, rect] : items()) known += (known.empty() ? "" : ", ") + name;
         return Error{"input script: no item \"" + act.item + "\" on screen (known: " + known + ")"};
       }
-      io.MousePos = ImVec2((it->second.x0 + it->second.x1) / 2, (it->second.y0 + it->second.y1) / 2);
+      const ItemRect& r = it->second;
+      io.MousePos = ImVec2(r.x0 + act.at_u * (r.x1 - r.x0), r.y0 + act.at_v * (r.y1 - r.y0));
       phase_ = 1;
       return ok_status();
     }

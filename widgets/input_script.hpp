@@ -7,6 +7,8 @@
 //
 // Script: a JSON array, one object per action, in order:
 //   {"click": "annotations.accept"}         left click at the centre of a noted item
+//   {"click": "tactile.pad.1", "at": [0.125, 0.5], "button": "right"}   at a fraction of its rect
+//   {"drag": "scene.gizmo.translate.x", "by": [40, 0], "steps": 4}  press on an item, move, release
 //   {"click_at": [x, y]}                     left click at pixels (top-left origin)
 //   {"key": "Z", "ctrl": true, "shift": false}  one key (a letter or digit, Enter, Tab, Escape, ...)
 //   {"text": "slipped"}                       characters typed into the focused text field
@@ -28,13 +30,17 @@ struct ItemRect {
 
 // Records the rect of the last ImGui item under `id` (GUI thread; cheap, always on).
 void note_item(const std::string& id);
+void note_rect(const std::string& id, const ItemRect& rect);  // a rect that is not an ImGui item
 [[nodiscard]] const std::map<std::string, ItemRect>& noted_items();
 
 struct InputAction {
-  enum class Kind { click, click_at, key, text, frames } kind = Kind::frames;
-  std::string item;    // click
-  float x = 0, y = 0;  // click_at
-  int key = 0;         // key: the key code (GLFW codes, as the providers map them)
+  enum class Kind { click, click_at, key, text, frames, drag } kind = Kind::frames;
+  std::string item;                // click, drag
+  float at_u = 0.5f, at_v = 0.5f;  // click, drag: where in the item's rect (fractions)
+  int button = 0;                  // click: 0 left, 1 right
+  float x = 0, y = 0;              // click_at; drag: the move in pixels
+  int steps = 4;                   // drag: frames the move takes
+  int key = 0;                     // key: the key code (GLFW codes, as the providers map them)
   bool ctrl = false, shift = false;
   std::string text;
   int frames = 1;
@@ -54,7 +60,8 @@ class InputPlayer {
  private:
   std::vector<InputAction> actions_;
   std::size_t next_ = 0;
-  int phase_ = 0;  // 0: start the next action; 1: press; 2: release
+  int phase_ = 0;  // 0: start the next action; 1: press; 2: release; 3: drag moving
+  int moves_left_ = 0;
   int idle_left_ = 0;
   int pending_key_ = -1;
 };

@@ -190,16 +190,9 @@ Status ViewerModel::redo_annotation() {
   return s;
 }
 
-bool ViewerModel::results_stale() const {
-  if (!session_ || !annotations_ || summary_.state == engine::RunState::idle) return false;
-  const annotation::Annotations& now = annotations_->annotations();
-  return annotation::results_hash(*session_, now) != annotation::results_hash(*session_, run_annotations_) ||
-         now.ground_truth_object != run_annotations_.ground_truth_object ||
-         now.ground_truth_poses.size() != run_annotations_.ground_truth_poses.size() ||
-         !std::equal(now.ground_truth_poses.begin(), now.ground_truth_poses.end(),
-                     run_annotations_.ground_truth_poses.begin(), [](const auto& a, const auto& b) {
-                       return a.first == b.first && a.second.matrix() == b.second.matrix();
-                     });
+annotation::Staleness ViewerModel::results_staleness() const {
+  if (!session_ || !annotations_ || summary_.state == engine::RunState::idle) return {};
+  return annotation::staleness(*session_, run_annotations_, annotations_->annotations());
 }
 
 bool ViewerModel::wait_for_step(int step) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/annotation/annotation_staleness.hpp"
 #include "core/annotation/annotation_store.hpp"
 #include "core/common/result.hpp"
 #include "core/database/database.hpp"
@@ -79,7 +80,9 @@ class ViewerModel {
   Status edit_annotations(annotation::Edit edit);
   Status undo_annotation();
   Status redo_annotation();
-  [[nodiscard]] bool results_stale() const;
+  [[nodiscard]] bool results_stale() const { return results_staleness().any(); }
+  // What the shown run no longer matches (steps whose validity changed, masks, ground truth).
+  [[nodiscard]] annotation::Staleness results_staleness() const;
 
   // Blocks until step `step` is published or the run ends (headless rendering only, never in the GUI).
   bool wait_for_step(int step);
