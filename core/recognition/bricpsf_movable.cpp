@@ -7,6 +7,14 @@
 //   voxel-filtered); the state keeps the best round(Psi np) evolved and np - round(Psi np) new.
 // Eq 5.6's pts_min / pts_max are taken over every hypothesis weighed this step (the evolved state and
 // the np best new ones), so the weights that decide the resampling are the weights reported.
+// **Decision** (Eq 5.6's pts): the number of measured points that contributed to the creation and
+// evolution of the hypothesis (thesis §5.5.2: "the number of points that have contributed"), i.e. the
+// sum of |PC_new| over the valid steps since its origin step — not the voxel count of its map. The
+// voxel count rewards a wrong motion estimate: a map whose merges do not line up spreads over more
+// voxels than the consistent map of the true hypothesis (measured on the movable sessions: the true
+// hypothesis, born with wrong ones in the same Batch RANSAC, lost its rank through penalty_pts alone).
+// Hypotheses born at the same step now share pts, so wt_cont decides between them; older hypotheses
+// still rank above newer ones of equal fit, as Eq 5.6 intends.
 // Near-identical evolved hypotheses keep only the oldest, as in bricpsf (hypothesis_state.hpp).
 // A step with no more than min_valid_points new points, or StepInput::valid false, keeps the state
 // (the object is taken as not moved); its history records the step unchanged.
@@ -14,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "core/geometry/voxel_grid.hpp"
 #include "core/recognition/hypothesis_state.hpp"
@@ -55,6 +64,7 @@ class BricpsfMovable final : public Recognizer {
       return finish(out, t0);
     }
     const geometry::Cloud& pc_new = *input.new_points;
+    contributed_.push_back({input.step, contributed_total() + static_cast<long long>(pc_new.size())});
 
     // Motion estimate and map update of every hypothesis.
     std::vector<TrackedHypothesis> evolved = state_;
@@ -111,8 +121,8 @@ class BricpsfMovable final : public Recognizer {
     // Eq 5.6 over all hypotheses weighed this step, then Eq 5.5.
     std::vector<int> sizes;
     sizes.reserve(evolved.size() + fresh.size());
-    for (const auto& th : evolved) sizes.push_back(static_cast<int>(th.map.size()));
-    for (const auto& th : fresh) sizes.push_back(static_cast<int>(th.map.size()));
+    for (const auto& th : evolved) sizes.push_back(contributed_since(th.hypothesis.origin_step));
+    sizes.insert(sizes.end(), fresh.size(), static_cast<int>(pc_new.size()));
     const std::vector<double> pen_pts =
         points_penalties(sizes, params_.penalty_pts_min, params_.penalty_pts_max);
     const auto weigh = [](Hypothesis& h, double penalty_pts, double penalty_icp) {
@@ -149,6 +159,20 @@ class BricpsfMovable final : public Recognizer {
     return finish(out, t0);
   }
 
+  // Eq 5.6's pts (see the Decision above): contributed_ holds (step, total |PC_new| up to and
+  // including that valid step), in step order.
+  [[nodiscard]] long long contributed_total() const {
+    return contributed_.empty() ? 0 : contributed_.back().second;
+  }
+  [[nodiscard]] int contributed_since(int origin_step) const {
+    long long before = 0;
+    for (const auto& [step, total] : contributed_) {
+      if (step >= origin_step) break;
+      before = total;
+    }
+    return static_cast<int>(contributed_total() - before);
+  }
+
   const database::Database& db_;
   RecognitionParams params_;
   RecognitionParams ransac_params_;  // free space off, N = num_triplets_movable
@@ -158,6 +182,7 @@ class BricpsfMovable final : public Recognizer {
   const HypothesisOps& ops_;
   IdCounter ids_;
   std::vector<TrackedHypothesis> state_;
+  std::vector<std::pair<int, long long>> contributed_;
 };
 
 }  // namespace

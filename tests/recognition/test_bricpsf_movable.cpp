@@ -129,6 +129,28 @@ TEST(BricpsfMovable, WeightsFollowEq55And56) {
     EXPECT_GE(ev.weight, 0.8 * 0.9 * ev.wt_cont * (1.0 - 1e-12));
     EXPECT_DOUBLE_EQ(ev.log_weight, std::log(ev.weight));
   }
+  // Eq 5.6's pts are the measured points that contributed since the hypothesis' origin step (the
+  // Decision in bricpsf_movable.cpp), not its map's voxel count: every hypothesis from step 0 has
+  // seen both clouds (pts_max: penalty_pts = 1, so weight = penalty_icp * wt_cont with penalty_icp
+  // 1 or 0.9) although their maps differ in size; the new ones of step 1 only PC_new (pts_min: 0.8).
+  int evolved = 0, fresh = 0;
+  bool map_sizes_differ = false;
+  for (const auto& h : second.ranked) {
+    const Evaluation& ev = h.hypothesis.evaluation;
+    const double ratio = ev.weight / ev.wt_cont;
+    if (h.hypothesis.origin_step == 0) {
+      ++evolved;
+      EXPECT_TRUE(std::abs(ratio - 1.0) < 1e-9 || std::abs(ratio - 0.9) < 1e-9) << ratio;
+      map_sizes_differ = map_sizes_differ || h.map.size() != second.ranked.front().map.size();
+    } else {
+      ++fresh;
+      EXPECT_EQ(h.hypothesis.origin_step, 1);
+      EXPECT_NEAR(ratio, 0.8, 1e-9);
+    }
+  }
+  EXPECT_GT(evolved, 0);
+  EXPECT_GT(fresh, 0);
+  EXPECT_TRUE(map_sizes_differ) << "the voxel count would have given intermediate penalties";
 }
 
 TEST(BricpsfMovable, InvalidStepKeepsTheState) {
