@@ -21,7 +21,6 @@ struct GroundTruthState {
   geometry::Pose loaded_pose = geometry::Pose::Identity();
   float t_mm[3] = {0, 0, 0};
   float r_deg[3] = {0, 0, 0};
-  std::optional<bool> propagate;  // default: on for static sessions
 };
 
 constexpr double kRadToDeg = 180.0 / M_PI;
@@ -110,8 +109,8 @@ void draw_accept(PanelContext& ctx, GroundTruthState& st, bool propagate) {
   const std::string label =
       "Accept hypothesis " + std::to_string(rank + 1) + " (" + object + ") as ground truth";
   if (ImGui::Button(label.c_str()) && !object.empty()) {
-    apply_annotation_edit(ctx, annotation::accept_hypothesis(ctx.model.step(), rank + 1, object, h.T_world_object,
-                                                             propagate, ctx.model.steps()));
+    apply_annotation_edit(ctx, annotation::accept_hypothesis(ctx.model.step(), rank + 1, object,
+                                                             h.T_world_object, propagate, ctx.model.steps()));
     st.loaded_step = -1;  // reload the fields from the new pose
   }
   note_item("annotations.accept");
@@ -124,7 +123,6 @@ void draw_accept(PanelContext& ctx, GroundTruthState& st, bool propagate) {
 void draw_annotation_ground_truth(PanelContext& ctx) {
   auto& st = ctx.ui.panel_state<GroundTruthState>("annotations.ground_truth");
   const int step = ctx.model.step();
-  if (!st.propagate) st.propagate = !ctx.model.session()->metadata.movable;
   draw_object_combo(ctx);
 
   const char* source = "none";
@@ -136,8 +134,9 @@ void draw_annotation_ground_truth(PanelContext& ctx) {
   ImGui::InputFloat3("translation mm", st.t_mm, "%.2f");
   ImGui::SetNextItemWidth(ImGui::GetFontSize() * 16);
   ImGui::InputFloat3("rotation deg (x y z)", st.r_deg, "%.2f");
-  bool propagate = *st.propagate;
-  if (ImGui::Checkbox("propagate to later steps (static object)", &propagate)) st.propagate = propagate;
+  bool propagate = propagate_ground_truth(ctx);
+  if (ImGui::Checkbox("propagate to later steps (static object)", &propagate))
+    annotation_modes(ctx.ui).propagate = propagate;
   note_item("annotations.propagate");
 
   const auto& a = ctx.model.annotations()->annotations();

@@ -91,6 +91,8 @@ void draw_annotation_masks(PanelContext& ctx) {
       }
     }
   ImGui::TextDisabled("click a sensel to mask it (dead) or unmask it");
+  ImGui::Checkbox("mask by clicking sensels in Tactile Images", &annotation_modes(ctx.ui).masking);
+  note_item("annotations.masking");
 }
 
 }  // namespace haptoscope::widgets

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "widgets/ground_truth_gizmo.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/point_layer.hpp"
 #include "widgets/vtk_view.hpp"
@@ -160,9 +161,12 @@ void draw_scene_panel(PanelContext& ctx) {
     s.view->reset_camera();
     s.camera_set = true;
   }
+  draw_ground_truth_gizmo_toolbar(ctx);  // issue 7: align the ground truth (ground_truth_gizmo.hpp)
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const ImVec2 corner = ImGui::GetCursorScreenPos();
+  ground_truth_gizmo_input(ctx, s.view->camera(), corner, avail);  // before the view: handles take the mouse
   s.view->show(avail.x, avail.y);
+  draw_ground_truth_gizmo(ctx, s.view->camera());
   if (!ctx.model.current()) {
     const char* why = !ctx.model.session()    ? "no session open"
                       : !ctx.model.database() ? "no database open: no results"

@@ -11,6 +11,7 @@
 #include "core/sensor/sensor_model.hpp"
 #include "widgets/colormap.hpp"
 #include "widgets/panel.hpp"
+#include "widgets/tactile_annotations.hpp"
 
 namespace haptoscope::widgets {
 
@@ -113,6 +114,7 @@ void draw_tactile_panel(PanelContext& ctx) {
   draw_colour_bar(foam_mm, threshold * foam_mm, std::max(1.0f, avail));
   ImGui::Text("step %d: %s, %zu images%s", step.index, step.action.c_str(), step.images.size(),
               step.valid ? "" : " (invalid step)");
+  draw_tactile_annotation_toggle(ctx);
   ImGui::Separator();
 
   // Cells sized so that the pads fill the width: as many pads per row as fit at >= 6 px cells.
@@ -139,7 +141,9 @@ void draw_tactile_panel(PanelContext& ctx) {
     if (shown % per_row != 0) ImGui::SameLine();
     ImGui::BeginGroup();
     ImGui::Text("%s%s", layout->name.c_str(), layout->used_for_contact ? "" : " (free space only)");
+    const ImVec2 pad_corner = ImGui::GetCursorScreenPos();
     draw_heatmap(*layout, image, threshold, cell, ctx.ui.scale);
+    annotate_tactile_pad(ctx, *layout, step.index, pad_corner, cell);  // masks, image labels
     ImGui::EndGroup();
     ++shown;
   }

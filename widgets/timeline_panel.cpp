@@ -1,5 +1,6 @@
 // Timeline panel: step slider, play/pause, speed, loop, the engine's progress, and markers for the
-// events of the exploration under the slider (hover names them, click jumps to the step).
+// events of the exploration and the annotations (bookmarks, step labels) under the slider (hover
+// names them, click jumps to the step).
 
 #include <imgui.h>
 
@@ -10,6 +11,7 @@
 #include "widgets/input_script.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/step_events.hpp"
+#include "widgets/timeline_annotations.hpp"
 
 namespace haptoscope::widgets {
 
@@ -98,10 +100,11 @@ void draw_timeline_panel(PanelContext& ctx) {
   } else {
     ImGui::TextDisabled("%d/%d steps%s", model.published(), steps, summary.from_cache ? " (cached)" : "");
   }
-  // Markers aligned with the slider's track (the grab's half width in from either end).
-  const float grab = ImGui::GetStyle().GrabMinSize * 0.5f + ImGui::GetStyle().FramePadding.x;
+  // Markers under the slider grab's centre at their step (timeline_annotations.hpp).
+  const float first = slider_step_x(slider_x, slider_w, steps, 0);
   ImGui::SetCursorScreenPos(ImVec2(slider_x, ImGui::GetCursorScreenPos().y));
-  draw_markers(ctx, slider_x + grab, slider_w - 2 * grab, steps);
+  draw_markers(ctx, first, slider_step_x(slider_x, slider_w, steps, steps - 1) - first, steps);
+  draw_timeline_annotations(ctx, slider_x, slider_w, steps);  // bookmarks and step labels
 }
 
 }  // namespace haptoscope::widgets
