@@ -13,6 +13,7 @@
 
 #include "core/engine/metrics.hpp"
 #include "widgets/input_script.hpp"
+#include "widgets/lineage_view.hpp"
 #include "widgets/panel.hpp"
 
 namespace haptoscope::widgets {
@@ -21,6 +22,7 @@ namespace {
 
 struct HypothesesPanelState {
   int k = 10;
+  LineageViewState lineage;  // the river under the table
 };
 
 // Pose error (METHOD.md §11, unbounded) of a hypothesis of the true object; < 0 when not applicable.
@@ -89,7 +91,11 @@ void draw_hypotheses_panel(PanelContext& ctx) {
   ImGui::TextDisabled(
       "weights as natural logs: ln weight = ln wt_cont + ln wt_free; 0 is weight 1, -1 is 0.37 (hover: "
       "value)");
-  if (!ImGui::BeginTable("##hypotheses", 11, flags)) return;
+  // The table above, the lineage river of the same top-k below (when the panel is tall enough).
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float river_h = avail.y >= ImGui::GetFontSize() * 16 ? std::floor(avail.y * 0.42f) : 0.0f;
+  if (!ImGui::BeginTable("##hypotheses", 11, flags, ImVec2(0.0f, river_h > 0 ? avail.y - river_h : 0.0f)))
+    return;
   ImGui::TableSetupScrollFreeze(0, 1);
   const char* headers[] = {"#",   "object", "ln weight", "ln wt_cont",  "ln wt_free",          "origin",
                            "age", "ICP mm", "ICP deg",   "pose err mm", "ln weight over steps"};
@@ -149,6 +155,11 @@ void draw_hypotheses_panel(PanelContext& ctx) {
                        ImVec2(std::max(ImGui::GetContentRegionAvail().x, 1.0f), ImGui::GetTextLineHeight()));
   }
   ImGui::EndTable();
+  if (river_h <= 0) return;
+  ImGui::TextDisabled("lineage: rank of each top-%d hypothesis over the steps (colour: object; hover, click)",
+                      state.k);
+  draw_lineage(ctx, state.lineage, state.k, ImGui::GetContentRegionAvail().x,
+               ImGui::GetContentRegionAvail().y);
 }
 
 }  // namespace haptoscope::widgets

@@ -44,6 +44,9 @@ struct PanelInfo {
   // Optional: view settings for figure recipes (camera, layers). nullptr when the panel has none.
   nlohmann::json (*save_settings)(PanelContext&) = nullptr;
   void (*load_settings)(PanelContext&, const nlohmann::json&) = nullptr;
+  // Optional: true when this tab should be the one shown in its slot (headless figures, Reset layout),
+  // e.g. the Hypothesis Map for a movable run.
+  bool (*preferred)(const ViewerModel&) = nullptr;
 };
 
 [[nodiscard]] std::span<const PanelInfo> panels();
@@ -64,5 +67,11 @@ void draw_annotation_panel(PanelContext& ctx);  // issue 7: annotation_panel.cpp
 void draw_ab_compare_panel(PanelContext& ctx);  // issue 7: ab_compare_panel.cpp
 nlohmann::json save_ab_compare_settings(PanelContext& ctx);
 void load_ab_compare_settings(PanelContext& ctx, const nlohmann::json& settings);
+void draw_lineage_panel(PanelContext& ctx);  // issue 5: lineage_panel.cpp, lineage_view.cpp
+nlohmann::json save_lineage_settings(PanelContext& ctx);
+void load_lineage_settings(PanelContext& ctx, const nlohmann::json& settings);
+void draw_hypothesis_map_panel(PanelContext& ctx);  // issue 5: hypothesis_map_panel.cpp
+nlohmann::json save_hypothesis_map_settings(PanelContext& ctx);
+void load_hypothesis_map_settings(PanelContext& ctx, const nlohmann::json& settings);
 
 }  // namespace haptoscope::widgets

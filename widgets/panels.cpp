@@ -5,6 +5,8 @@
 namespace haptoscope::widgets {
 
 namespace {
+bool movable_run(const ViewerModel& model) { return model.method() == recognition::Method::bricpsf_movable; }
+
 // Default layout for a 16:10 window: Timeline across the top, views in the middle row, tables below;
 // panels in the same slot are tabs of one window.
 const std::array kPanels = {
@@ -19,6 +21,10 @@ const std::array kPanels = {
     PanelInfo{"annotations", "Annotations", slot::right, draw_annotation_panel},
     PanelInfo{"ab_compare", "A/B comparison", slot::bottom_left, draw_ab_compare_panel,
               save_ab_compare_settings, load_ab_compare_settings},
+    PanelInfo{"hypothesis_map", "Hypothesis Map", slot::center, draw_hypothesis_map_panel,
+              save_hypothesis_map_settings, load_hypothesis_map_settings, movable_run},
+    PanelInfo{"lineage", "Lineage", slot::bottom_left, draw_lineage_panel, save_lineage_settings,
+              load_lineage_settings},
 };
 }  // namespace
 

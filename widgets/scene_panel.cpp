@@ -5,12 +5,14 @@
 #include <imgui.h>
 #include <vtkRenderer.h>
 
+#include <cstdio>
 #include <memory>
 #include <optional>
 
 #include "widgets/ground_truth_gizmo.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/point_layer.hpp"
+#include "widgets/scene_object_layers.hpp"
 #include "widgets/vtk_view.hpp"
 
 namespace haptoscope::widgets {
@@ -22,9 +24,11 @@ struct SceneLayers {
   bool current_step = true;
   bool free_space = false;
   bool hypothesis = true;
+  bool hypothesis_points = false;  // the object's points (shown anyway while its mesh is unavailable)
   bool ground_truth = false;
   float free_opacity = 0.35f;
-  float point_size = 5.0f;  // pixels at scale 1
+  float point_size = 5.0f;      // pixels at scale 1
+  SceneSurfaceOptions surface;  // object mesh, ghost mesh, pads (scene_object_layers.hpp)
 };
 
 struct ScenePanelState {
@@ -32,6 +36,9 @@ struct ScenePanelState {
   std::unique_ptr<PointLayer> contacts, current, free_space, hypothesis, truth;
   std::shared_ptr<const engine::StepResult> built_for;  // the snapshot the layers show
   std::int64_t built_selection = -2;
+  std::unique_ptr<SceneObjectLayers> surfaces;
+  bool surfaces_complete = true;      // false while a mesh loads: rebuild on a later frame
+  SceneSurfaceOptions built_surface;  // the options the surfaces were built with
   bool camera_set = false;
   std::optional<CameraSettings> pending_camera;  // from a recipe, applied on the next frame
   SceneLayers layers;
@@ -40,6 +47,7 @@ struct ScenePanelState {
 void create_view(ScenePanelState& s) {
   s.view = std::make_unique<VtkView>();
   vtkRenderer* r = s.view->renderer();
+  s.surfaces = std::make_unique<SceneObjectLayers>(r);
   s.free_space = std::make_unique<PointLayer>(r);
   s.truth = std::make_unique<PointLayer>(r);
   s.hypothesis = std::make_unique<PointLayer>(r);
@@ -54,10 +62,13 @@ const recognition::TrackedHypothesis* shown_hypothesis(const ViewerModel& model)
   return snap && !snap->hypotheses.empty() ? &snap->hypotheses.front() : nullptr;
 }
 
-void rebuild_layers(ScenePanelState& s, const ViewerModel& model) {
+void rebuild_layers(ScenePanelState& s, const ViewerModel& model, bool wait_for_meshes) {
   const auto& snap = model.current();
   s.built_for = snap;
   s.built_selection = model.selected_id();
+  s.built_surface = s.layers.surface;
+  s.surfaces_complete =
+      s.surfaces->rebuild(model, shown_hypothesis(model), s.layers.surface, wait_for_meshes);
   const geometry::Cloud none;
   if (!snap) {
     for (PointLayer* l :
@@ -85,10 +96,14 @@ void rebuild_layers(ScenePanelState& s, const ViewerModel& model) {
   const database::Database* db = model.database();
   const auto* h = shown_hypothesis(model);
   if (db && h && h->hypothesis.object >= 0 &&
-      static_cast<std::size_t>(h->hypothesis.object) < db->objects.size())
-    s.hypothesis->set_points(db->objects[static_cast<std::size_t>(h->hypothesis.object)].model.fine_points,
-                             {}, kHypothesisColour, h->hypothesis.T_world_object);
-  else
+      static_cast<std::size_t>(h->hypothesis.object) < db->objects.size()) {
+    const auto& points = db->objects[static_cast<std::size_t>(h->hypothesis.object)].model.fine_points;
+    geometry::Cloud world(points.size());  // coloured by residual distance to the contacts, as the mesh
+    for (std::size_t i = 0; i < points.size(); ++i) world[i] = h->hypothesis.T_world_object * points[i];
+    s.hypothesis->set_points(
+        world, residual_colours(world, snap->cumulative_cloud, 1e-3 * s.layers.surface.residual_range_mm),
+        kHypothesisColour);
+  } else
     s.hypothesis->set_points(none, {}, {});
 
   const session::Session* session = model.session();
@@ -113,8 +128,31 @@ void apply_style(ScenePanelState& s, float scale) {
   s.contacts->set_visible(l.contacts);
   s.current->set_visible(l.contacts && l.current_step);
   s.free_space->set_visible(l.free_space);
-  s.hypothesis->set_visible(l.hypothesis);
-  s.truth->set_visible(l.ground_truth);
+  s.hypothesis->set_visible(l.hypothesis &&
+                            (l.hypothesis_points || (l.surface.mesh && !s.surfaces->has_hypothesis())));
+  s.truth->set_visible(l.ground_truth && !s.surfaces->has_ghost());  // points when there is no ghost mesh
+  SceneSurfaceOptions surface = l.surface;
+  surface.ghost = l.ground_truth;
+  s.surfaces->apply_style(surface, l.hypothesis);
+}
+
+// The residual colour bar in the view's bottom-left corner.
+void draw_residual_legend(ImVec2 corner, ImVec2 size, float range_mm) {
+  const float font = ImGui::GetFontSize();
+  if (size.x < font * 14 || size.y < font * 4) return;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 p(corner.x + font * 0.5f, corner.y + size.y - font * 1.6f);
+  const float w = font * 6, h = font * 0.6f;
+  constexpr int kSegments = 24;
+  for (int i = 0; i < kSegments; ++i) {
+    const Rgb c = residual_colour((i + 0.5) / kSegments);
+    dl->AddRectFilled(ImVec2(p.x + w * i / kSegments, p.y), ImVec2(p.x + w * (i + 1) / kSegments, p.y + h),
+                      IM_COL32(c[0], c[1], c[2], 255));
+  }
+  char label[64];
+  std::snprintf(label, sizeof(label), "0 .. %.0f mm to contacts", range_mm);
+  dl->AddText(ImVec2(p.x + w + font * 0.4f, p.y + h * 0.5f - font * 0.5f), IM_COL32(220, 220, 220, 255),
+              label);
 }
 
 void draw_toolbar(ScenePanelState& s) {
@@ -133,6 +171,18 @@ void draw_toolbar(ScenePanelState& s) {
   ImGui::Checkbox("hypothesis", &l.hypothesis);
   ImGui::SameLine();
   ImGui::Checkbox("ground truth", &l.ground_truth);
+  ImGui::Checkbox("points", &l.hypothesis_points);
+  ImGui::SameLine();
+  ImGui::Checkbox("mesh", &l.surface.mesh);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "the hypothesis's object as a mesh, coloured by distance to the contacts (0 .. %.0f mm)",
+        l.surface.residual_range_mm);
+  ImGui::SameLine();
+  ImGui::Checkbox("pads", &l.surface.pads);
+  ImGui::SameLine();
+  ImGui::Checkbox("pad images", &l.surface.pad_images);
+  ImGui::SameLine();
   if (ImGui::Button("reset")) s.view->reset_camera();
   const char* labels[3] = {"X", "Y", "Z"};
   for (int axis = 0; axis < 3; ++axis) {
@@ -150,8 +200,10 @@ void draw_scene_panel(PanelContext& ctx) {
   auto& s = ctx.ui.panel_state<ScenePanelState>("scene");
   if (!s.view) create_view(s);
   draw_toolbar(s);
-  if (s.built_for != ctx.model.current() || s.built_selection != ctx.model.selected_id())
-    rebuild_layers(s, ctx.model);
+  if (s.built_for != ctx.model.current() || s.built_selection != ctx.model.selected_id() ||
+      !s.surfaces_complete || s.built_surface.pad_images != s.layers.surface.pad_images ||
+      s.built_surface.residual_range_mm != s.layers.surface.residual_range_mm)
+    rebuild_layers(s, ctx.model, ctx.ui.headless);
   apply_style(s, ctx.ui.scale);
   if (s.pending_camera) {
     s.view->set_camera(*s.pending_camera);
@@ -167,6 +219,10 @@ void draw_scene_panel(PanelContext& ctx) {
   ground_truth_gizmo_input(ctx, s.view->camera(), corner, avail);  // before the view: handles take the mouse
   s.view->show(avail.x, avail.y);
   draw_ground_truth_gizmo(ctx, s.view->camera());
+  if (s.layers.hypothesis && s.layers.surface.mesh && s.surfaces->has_hypothesis())
+    draw_residual_legend(corner, avail, s.layers.surface.residual_range_mm);
+  if (!s.surfaces->status().empty() && ImGui::IsItemHovered())
+    ImGui::SetTooltip("%s", s.surfaces->status().c_str());
   if (!ctx.model.current()) {
     const char* why = !ctx.model.session()    ? "no session open"
                       : !ctx.model.database() ? "no database open: no results"
@@ -185,10 +241,18 @@ nlohmann::json save_scene_settings(PanelContext& ctx) {
     const ViewRect& r = s.view->last_rect();
     j["view_rect"] = {r.x, r.y, r.w, r.h};
   }
-  j["layers"] = {{"contacts", l.contacts},         {"current_step", l.current_step},
-                 {"free_space", l.free_space},     {"hypothesis", l.hypothesis},
-                 {"ground_truth", l.ground_truth}, {"free_opacity", l.free_opacity},
-                 {"point_size", l.point_size}};
+  j["layers"] = {{"contacts", l.contacts},
+                 {"current_step", l.current_step},
+                 {"free_space", l.free_space},
+                 {"hypothesis", l.hypothesis},
+                 {"ground_truth", l.ground_truth},
+                 {"free_opacity", l.free_opacity},
+                 {"point_size", l.point_size},
+                 {"mesh", l.surface.mesh},
+                 {"hypothesis_points", l.hypothesis_points},
+                 {"pads", l.surface.pads},
+                 {"pad_images", l.surface.pad_images},
+                 {"residual_range_mm", l.surface.residual_range_mm}};
   return j;
 }
 
@@ -210,6 +274,11 @@ void load_scene_settings(PanelContext& ctx, const nlohmann::json& j) {
   flag("ground_truth", s.layers.ground_truth);
   number("free_opacity", s.layers.free_opacity);
   number("point_size", s.layers.point_size);
+  flag("mesh", s.layers.surface.mesh);
+  flag("hypothesis_points", s.layers.hypothesis_points);
+  flag("pads", s.layers.surface.pads);
+  flag("pad_images", s.layers.surface.pad_images);
+  number("residual_range_mm", s.layers.surface.residual_range_mm);
 }
 
 }  // namespace haptoscope::widgets

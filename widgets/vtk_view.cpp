@@ -135,6 +135,11 @@ void VtkView::reset_camera() {
   impl_->renderer->ResetCamera();
 }
 
+void VtkView::reset_camera(const std::array<double, 6>& bounds) {
+  reset_camera();
+  impl_->renderer->ResetCamera(bounds.data());
+}
+
 void VtkView::view_along(int axis, bool negative) {
   vtkCamera* camera = impl_->renderer->GetActiveCamera();
   double dir[3] = {0, 0, 0};  // the camera looks along dir

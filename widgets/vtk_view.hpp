@@ -34,7 +34,10 @@ class VtkView {
   // Handles the mouse over the area, renders at width x height pixels and draws the image at the
   // ImGui cursor. A size below 1 pixel draws nothing.
   void show(float width, float height);
-  void reset_camera();                       // fits the visible props, looking down -y with z up
+  void reset_camera();  // fits the visible props, looking down -y with z up
+  // As reset_camera(), fitting the box {xmin, xmax, ymin, ymax, zmin, zmax} instead (views that share a
+  // camera).
+  void reset_camera(const std::array<double, 6>& bounds);
   void view_along(int axis, bool negative);  // 0 x, 1 y, 2 z: look at the props along that axis
   [[nodiscard]] CameraSettings camera() const;
   void set_camera(const CameraSettings& camera);

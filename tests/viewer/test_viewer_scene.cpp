@@ -88,7 +88,8 @@ TEST(ViewerScene, ContactPixelsAppearWhereThePointsProjectAndNowhereElse) {
                                         {"current_step", true},
                                         {"hypothesis", false},
                                         {"ground_truth", false},
-                                        {"free_space", false}};
+                                        {"free_space", false},
+                                        {"pads", false}};
   const cv::Mat image = render_scene(scratch, 3, only_contacts, recipe);
   ASSERT_FALSE(image.empty());
   const View view = view_from_recipe(recipe);
@@ -134,7 +135,8 @@ TEST(ViewerScene, HiddenLayersLeaveNoPixelsAndTheHypothesisLayerDraws) {
                                {"current_step", false},
                                {"hypothesis", false},
                                {"ground_truth", false},
-                               {"free_space", false}};
+                               {"free_space", false},
+                               {"pads", false}};
   const cv::Mat empty = render_scene(scratch, 2, none, recipe);
   ASSERT_FALSE(empty.empty());
   const View view = view_from_recipe(recipe);
@@ -153,7 +155,8 @@ TEST(ViewerScene, HiddenLayersLeaveNoPixelsAndTheHypothesisLayerDraws) {
                                           {"current_step", false},
                                           {"hypothesis", true},
                                           {"ground_truth", false},
-                                          {"free_space", false}};
+                                          {"free_space", false},
+                                          {"pads", false}};
   const cv::Mat object = render_scene(scratch, 2, hypothesis_only, recipe);
   EXPECT_GT(count_drawn(object), 500) << "the top-1 hypothesis's object points should cover part of the view";
   fs::remove_all(scratch);
