@@ -88,7 +88,7 @@ std::vector<StepAggregate> aggregate_runs(const std::vector<RunRecord>& runs) {
   for (std::size_t t = 0; t < steps; ++t) {
     StepAggregate a;
     a.step = static_cast<int>(t);
-    std::vector<double> pose, position, orientation;
+    std::vector<double> pose, position, orientation, symmetric;
     double time_sum = 0.0;
     for (const RunRecord& r : runs) {
       if (t >= r.steps.size()) continue;  // a shorter session: no value at this step
@@ -100,6 +100,7 @@ std::vector<StepAggregate> aggregate_runs(const std::vector<RunRecord>& runs) {
       pose.push_back(s.pose_error_m);
       position.push_back(s.position_error_m);
       orientation.push_back(s.orientation_error_rad);
+      symmetric.push_back(s.symmetric_pose_error_m);
     }
     a.recognition_rate = a.runs > 0 ? static_cast<double>(a.correct_runs) / a.runs : 0.0;
     a.time_ms = a.runs > 0 ? time_sum / a.runs : 0.0;
@@ -108,10 +109,13 @@ std::vector<StepAggregate> aggregate_runs(const std::vector<RunRecord>& runs) {
       a.pose_error_ci95_m = ci95_half_width(pose);
       a.position_error_m = mean_of(position);
       a.orientation_error_rad = mean_of(orientation);
+      a.symmetric_pose_error_m = mean_of(symmetric);
+      a.symmetric_pose_error_ci95_m = ci95_half_width(symmetric);
     } else {  // METHOD.md §11: bounded at 4 cm when no run is correct (Appendix A: 4 cm, 1 rad)
       a.pose_error_m = engine::kPoseErrorBound;
       a.position_error_m = engine::kPositionErrorBound;
       a.orientation_error_rad = engine::kOrientationErrorBound;
+      a.symmetric_pose_error_m = engine::kPoseErrorBound;
     }
     out.push_back(a);
   }

@@ -11,7 +11,8 @@
 //   t_{0.975, n-1} * s / sqrt(n) with s the sample standard deviation (n - 1) of the n correct runs'
 //   pose errors (Student t); 0 when n < 2 (undefined);
 // - position / orientation error: the same means over the correct runs, bounds 4 cm / 1 rad when none;
-// - time_ms = mean step time over the runs.
+// - time_ms = mean step time over the runs;
+// - symmetric_pose_error_m / _ci95_m: as the pose error, of the symmetry-aware error (ADD-S).
 // Sums run in the order of `runs`, so the same runs in the same order give bit-identical aggregates.
 
 #include <string>
@@ -26,6 +27,7 @@ struct RunStep {
   int true_rank = -1;  // 0-based rank of the true object's best hypothesis; -1: none
   double pose_error_m = 0.0, position_error_m = 0.0, orientation_error_rad = 0.0;  // bounded
   double time_ms = 0.0;
+  double symmetric_pose_error_m = 0.0;  // ADD-S (engine::symmetric_pose_error), bounded
 };
 
 // One session run with one method: steps[k].step == k.
@@ -42,6 +44,8 @@ struct StepAggregate {
   double recognition_rate = 0.0;
   double pose_error_m = 0.0, pose_error_ci95_m = 0.0, position_error_m = 0.0, orientation_error_rad = 0.0;
   double time_ms = 0.0;
+  // The same mean and half-width for the symmetric (ADD-S) pose error; 4 cm / 0 when none is correct.
+  double symmetric_pose_error_m = 0.0, symmetric_pose_error_ci95_m = 0.0;
 };
 
 // The 0.975 quantile of Student's t distribution with `dof` >= 1 degrees of freedom (bisection on the

@@ -87,6 +87,12 @@ Result<RunRecord> run_from_json(const Reader& rd, const ordered_json& j, const s
     st.position_error_m = *position_r;
     st.orientation_error_rad = *orientation_r;
     st.time_ms = *time_r;
+    // Added later: a report without it takes the pose error (ADD-S never exceeds it).
+    st.symmetric_pose_error_m = st.pose_error_m;
+    if (s.is_object() && s.contains("symmetric_pose_error_m")) {
+      HAPTOSCOPE_TRY(symmetric, rd.number(s, at, "symmetric_pose_error_m"));
+      st.symmetric_pose_error_m = *symmetric_r;
+    }
     r.steps.push_back(st);
   }
   return r;
@@ -131,7 +137,9 @@ std::string report_to_json(const EvalReport& report) {
                         {"orientation_error_rad", a.orientation_error_rad},
                         {"time_ms", a.time_ms},
                         {"runs", a.runs},
-                        {"correct_runs", a.correct_runs}});
+                        {"correct_runs", a.correct_runs},
+                        {"symmetric_pose_error_m", a.symmetric_pose_error_m},
+                        {"symmetric_pose_error_ci95_m", a.symmetric_pose_error_ci95_m}});
   j["per_step"] = std::move(per_step);
   const EvalHeader& h = report.header;
   j["method"] = h.method;
@@ -150,7 +158,8 @@ std::string report_to_json(const EvalReport& report) {
                        {"pose_error_m", s.pose_error_m},
                        {"position_error_m", s.position_error_m},
                        {"orientation_error_rad", s.orientation_error_rad},
-                       {"time_ms", s.time_ms}});
+                       {"time_ms", s.time_ms},
+                       {"symmetric_pose_error_m", s.symmetric_pose_error_m}});
     detail.push_back(
         {{"position", p.position}, {"session", p.run.session}, {"object", p.run.object}, {"steps", steps}});
   }
@@ -265,12 +274,13 @@ Result<EvalReport> merge_reports(const std::vector<std::pair<std::string, EvalRe
 std::string aggregates_csv(const std::vector<StepAggregate>& aggregates) {
   std::string out =
       "step,runs,correct_runs,recognition_rate,pose_error_m,pose_error_ci95_m,position_error_m,"
-      "orientation_error_rad,time_ms\n";
-  char line[320];
+      "orientation_error_rad,time_ms,symmetric_pose_error_m,symmetric_pose_error_ci95_m\n";
+  char line[384];
   for (const StepAggregate& a : aggregates) {
-    std::snprintf(line, sizeof(line), "%d,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", a.step, a.runs,
+    std::snprintf(line, sizeof(line), "%d,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", a.step, a.runs,
                   a.correct_runs, a.recognition_rate, a.pose_error_m, a.pose_error_ci95_m, a.position_error_m,
-                  a.orientation_error_rad, a.time_ms);
+                  a.orientation_error_rad, a.time_ms, a.symmetric_pose_error_m,
+                  a.symmetric_pose_error_ci95_m);
     out += line;
   }
   return out;

@@ -7,12 +7,14 @@
 //
 // JSON (keys in this order; "runs" and "per_step" are the fixed interface of issue 4 §3):
 //   {"runs": int, "per_step": [{"step", "recognition_rate", "pose_error_m", "pose_error_ci95_m",
-//    "position_error_m", "orientation_error_rad", "time_ms", "runs", "correct_runs"}],
+//    "position_error_m", "orientation_error_rad", "time_ms", "runs", "correct_runs",
+//    "symmetric_pose_error_m", "symmetric_pose_error_ci95_m"}],
 //    "method": str, "params_hash": str, "params": {...}, "database": {"content_hash": str},
 //    "sessions": {"total": int, "hash": str}, "shard": {"index": int, "count": int},
 //    "runs_detail": [{"position": int, "session": str, "object": str,
 //                     "steps": [{"step", "correct", "true_rank", "pose_error_m", "position_error_m",
-//                                "orientation_error_rad", "time_ms"}]}]}
+//                                "orientation_error_rad", "time_ms", "symmetric_pose_error_m"}]}]}
+// (the symmetric_* fields, ADD-S, were added later: reading a report without them takes pose_error_m)
 
 #include <string>
 #include <utility>
@@ -63,7 +65,7 @@ struct EvalReport {
 [[nodiscard]] Result<EvalReport> merge_reports(const std::vector<std::pair<std::string, EvalReport>>& shards);
 
 // CSV with a header line: step,runs,correct_runs,recognition_rate,pose_error_m,pose_error_ci95_m,
-// position_error_m,orientation_error_rad,time_ms.
+// position_error_m,orientation_error_rad,time_ms,symmetric_pose_error_m,symmetric_pose_error_ci95_m.
 [[nodiscard]] std::string aggregates_csv(const std::vector<StepAggregate>& aggregates);
 
 }  // namespace haptoscope::eval

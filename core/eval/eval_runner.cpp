@@ -53,7 +53,7 @@ Result<SessionOutcome> run_one(const std::string& path, const database::Database
     if (!r->metrics) return make_error(path, "step " + std::to_string(k), "no ground-truth metrics");
     const engine::GroundTruthMetrics& m = *r->metrics;
     out.record.steps.push_back({r->step, m.correct, m.true_rank, m.pose_error_m, m.position_error_m,
-                                m.orientation_error_rad, r->times.total_ms});
+                                m.orientation_error_rad, r->times.total_ms, m.symmetric_pose_error_m});
   }
   out.from_cache = summary.from_cache;
   out.stored = summary.stored;

@@ -129,13 +129,13 @@ TEST_F(CliEvalTest, JsonShapeCsvAndSecondRunFromCache) {
   std::getline(csv, line);
   EXPECT_EQ(line,
             "step,runs,correct_runs,recognition_rate,pose_error_m,pose_error_ci95_m,position_error_m,"
-            "orientation_error_rad,time_ms");
+            "orientation_error_rad,time_ms,symmetric_pose_error_m,symmetric_pose_error_ci95_m");
   int rows = 0;
   while (std::getline(csv, line)) {
     std::vector<std::string> cells;
     std::stringstream ls(line);
     for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
-    ASSERT_EQ(cells.size(), 9u) << line;
+    ASSERT_EQ(cells.size(), 11u) << line;
     EXPECT_EQ(std::stoi(cells[0]), rows);
     EXPECT_NEAR(std::stod(cells[3]), j["per_step"][rows]["recognition_rate"].get<double>(), 1e-8);
     EXPECT_NEAR(std::stod(cells[4]), j["per_step"][rows]["pose_error_m"].get<double>(), 1e-10);

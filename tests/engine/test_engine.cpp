@@ -82,6 +82,59 @@ TEST(Metrics, PoseErrorOfAKnownOffsetIsAnalytic) {
   EXPECT_EQ(m.position_error_m, kPositionErrorBound);
 }
 
+// A cylinder surface (radius r, height h, the object's z axis) sampled densely on a grid of angles.
+geometry::Cloud cylinder_points(double r, double h, int around, int along) {
+  geometry::Cloud points;
+  for (int i = 0; i < around; ++i)
+    for (int k = 0; k < along; ++k) {
+      const double a = 2.0 * std::numbers::pi * i / around;
+      points.emplace_back(r * std::cos(a), r * std::sin(a), h * (k / (along - 1.0) - 0.5));
+    }
+  return points;
+}
+
+TEST(Metrics, SymmetricPoseErrorFactorsOutARotationAboutTheCylinderAxis) {
+  const double r = 0.03;
+  const int around = 360;  // 1 degree between samples: a chord of 0.52 mm at r = 3 cm
+  const geometry::Cloud points = cylinder_points(r, 0.10, around, 21);
+  const geometry::KdTree tree(points);
+  const geometry::Pose T_true = geometry::pose_from_xyz_rpy(0.3, -0.1, 0.2, 0.4, -0.2, 1.0);
+
+  // Turned by 90.5 degrees about the axis: every point moves a chord 2 r sin(theta / 2) (§11 error),
+  // but lands halfway between two samples of the same surface: ADD-S = the distance to the nearest
+  // sample, r * 2 sin(0.25 deg), about 0.26 mm.
+  const double theta = (90.0 + 0.5) * std::numbers::pi / 180.0;
+  const geometry::Pose T_turned = T_true * geometry::pose_from_xyz_rpy(0, 0, 0, 0, 0, theta);
+  EXPECT_NEAR(pose_error(points, T_true, T_turned), 2.0 * r * std::sin(theta / 2.0), 1e-12);  // 42 mm
+  const double half_step = 2.0 * r * std::sin(0.25 * std::numbers::pi / 180.0);
+  EXPECT_NEAR(symmetric_pose_error(points, tree, T_true, T_turned), half_step, 1e-6);
+
+  // A translation along the axis by 3 mm: the end rings move off the surface, the rest stays on it;
+  // the §11 error is exactly 3 mm and ADD-S is smaller but not zero.
+  geometry::Pose T_shift = T_true * geometry::pose_from_xyz_rpy(0, 0, 0.003, 0, 0, 0);
+  EXPECT_NEAR(pose_error(points, T_true, T_shift), 0.003, 1e-12);
+  const double shift = symmetric_pose_error(points, tree, T_true, T_shift);
+  EXPECT_GT(shift, 0.0);
+  EXPECT_LT(shift, 0.003);
+
+  // A radial offset of 2 mm is not a symmetry: ADD-S >= the offset minus the far side's approach,
+  // and ADD-S never exceeds the §11 error (the true point itself is a candidate).
+  geometry::Pose T_radial = T_true * geometry::pose_from_xyz_rpy(0.002, 0, 0, 0, 0, 0);
+  const double radial = symmetric_pose_error(points, tree, T_true, T_radial);
+  EXPECT_GT(radial, 0.0005);
+  EXPECT_LE(radial, pose_error(points, T_true, T_radial) + 1e-12);
+
+  // step_metrics reports both; the top-1 turned cylinder: §11 error bounded at 4 cm, ADD-S ~0.
+  const GroundTruthMetrics m = step_metrics({hyp(0, T_turned)}, 0, points, T_true, &tree);
+  EXPECT_TRUE(m.correct);
+  EXPECT_EQ(m.pose_error_m, kPoseErrorBound);
+  EXPECT_NEAR(m.symmetric_pose_error_m, half_step, 1e-6);
+  // Without a tree (built inside), the same figure; a wrong object gets the bound.
+  EXPECT_EQ(step_metrics({hyp(0, T_turned)}, 0, points, T_true).symmetric_pose_error_m,
+            m.symmetric_pose_error_m);
+  EXPECT_EQ(step_metrics({hyp(1, T_turned)}, 0, points, T_true).symmetric_pose_error_m, kPoseErrorBound);
+}
+
 // ---------------------------------------------------------------- fixtures
 
 void write_box(const fs::path& p, double hx, double hy, double hz) {

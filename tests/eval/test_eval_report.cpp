@@ -146,14 +146,14 @@ TEST(EvalReport, CsvHasOneRowPerStepWithTheDocumentedColumns) {
   std::getline(in, line);
   EXPECT_EQ(line,
             "step,runs,correct_runs,recognition_rate,pose_error_m,pose_error_ci95_m,position_error_m,"
-            "orientation_error_rad,time_ms");
+            "orientation_error_rad,time_ms,symmetric_pose_error_m,symmetric_pose_error_ci95_m");
   int rows = 0;
   while (std::getline(in, line)) {
     std::istringstream cells(line);
     std::string cell;
     std::vector<double> v;
     while (std::getline(cells, cell, ',')) v.push_back(std::stod(cell));
-    ASSERT_EQ(v.size(), 9u) << line;
+    ASSERT_EQ(v.size(), 11u) << line;
     const StepAggregate& a = aggregates[static_cast<std::size_t>(rows)];
     EXPECT_EQ(v[0], a.step);
     EXPECT_EQ(v[1], a.runs);
@@ -162,6 +162,8 @@ TEST(EvalReport, CsvHasOneRowPerStepWithTheDocumentedColumns) {
     EXPECT_NEAR(v[4], a.pose_error_m, 1e-10);
     EXPECT_NEAR(v[5], a.pose_error_ci95_m, 1e-10);
     EXPECT_NEAR(v[8], a.time_ms, 1e-6);
+    EXPECT_NEAR(v[9], a.symmetric_pose_error_m, 1e-10);
+    EXPECT_NEAR(v[10], a.symmetric_pose_error_ci95_m, 1e-10);
     ++rows;
   }
   EXPECT_EQ(rows, 4);
