@@ -256,6 +256,8 @@ std::vector<StepFigures> run(const session::Session& session, const std::vector<
     input.valid = m.valid;
     input.contact_cloud = &m.cumulative_cloud;
     input.free_cloud = &m.free_space_cloud;
+    input.normals = &m.cumulative_normals;  // as the engine passes them
+    input.boundary = &m.cumulative_boundary;
     const double c0 = process_cpu_ms();
     const auto t0 = Clock::now();
     recognition::StepOutput o = recognizer->step(input, nullptr);

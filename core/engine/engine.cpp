@@ -305,7 +305,10 @@ bool Engine::serve_from_cache(const Job& job) {
       const geometry::Cloud& pts =
           job.true_object >= 0 ? db.objects[static_cast<std::size_t>(job.true_object)].model.fine_points
                                : empty;
-      r.metrics = step_metrics(r.hypotheses, job.true_object, pts, session.ground_truth.T_world_object[k]);
+      const geometry::KdTree* tree =
+          job.true_object >= 0 ? &db.objects[static_cast<std::size_t>(job.true_object)].fine_tree : nullptr;
+      r.metrics =
+          step_metrics(r.hypotheses, job.true_object, pts, session.ground_truth.T_world_object[k], tree);
     }
     publish(std::move(results[k]));
   }
@@ -335,6 +338,8 @@ void Engine::run(const Job& job) {
   const geometry::Cloud empty;
   const geometry::Cloud& true_points =
       job.true_object >= 0 ? db.objects[static_cast<std::size_t>(job.true_object)].model.fine_points : empty;
+  const geometry::KdTree* true_tree =
+      job.true_object >= 0 ? &db.objects[static_cast<std::size_t>(job.true_object)].fine_tree : nullptr;
   std::vector<session::StoredStep> stored;
 
   for (std::size_t k = 0; k < session.steps.size(); ++k) {
@@ -352,6 +357,8 @@ void Engine::run(const Job& job) {
     input.contact_cloud = &maps.cumulative_cloud;
     input.free_cloud = &maps.free_space_cloud;
     input.new_points = &new_points;
+    input.normals = &maps.cumulative_normals;    // pad normals (params.tactile_normals)
+    input.boundary = &maps.cumulative_boundary;  // patch borders (params.patch_border_mask)
     const auto t1 = std::chrono::steady_clock::now();
     recognition::StepOutput out = recognizer->step(input, &cancel_);
     const double recognition_ms = ms_since(t1);
@@ -383,8 +390,8 @@ void Engine::run(const Job& job) {
       r->object_names.push_back(db.objects[static_cast<std::size_t>(obj)].info.name);
     }
     if (session.has_ground_truth)
-      r->metrics =
-          step_metrics(r->hypotheses, job.true_object, true_points, session.ground_truth.T_world_object[k]);
+      r->metrics = step_metrics(r->hypotheses, job.true_object, true_points,
+                                session.ground_truth.T_world_object[k], true_tree);
     stored.push_back(to_stored(*r));
     if (job.options.maps) {
       r->cumulative_cloud = std::move(maps.cumulative_cloud);

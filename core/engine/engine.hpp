@@ -92,7 +92,9 @@ struct RunSummary {
 // The revision of what the mapping and recognition code computes for given inputs. Stored with every
 // run; a stored run of another revision is recomputed (a code change that alters results, such as
 // the PC_free sampling of r2, must not be served from an old cache). Bump it with such a change.
-inline constexpr const char* kResultsRevision = "r2";
+// r3: query normals from the pads that touched each point (tactile_normals), the selectable
+// patch-border mask.
+inline constexpr const char* kResultsRevision = "r3";
 
 // RecognitionParams -> the mapper's parameters (the fusion and free-space names they share).
 [[nodiscard]] mapping::MappingParams mapping_params_for(const recognition::RecognitionParams& params);

@@ -23,10 +23,20 @@ class ContactMap {
   // Appends one step's world-frame contact points (non-finite points are ignored). Returns the
   // number of voxels the step created.
   int add(const geometry::Cloud& points, int step);
+  // The same, with a unit surface normal and a patch-border flag per point (contact_normals.hpp;
+  // sizes must match `points`, else std::invalid_argument). A voxel's normal is the normalised sum of
+  // its points' normals; a voxel is on a patch border unless one of its points came from an interior
+  // sensel (a border seen from one touch may be the middle of another). Points added by the overload
+  // above count as border points without a normal.
+  int add(const geometry::Cloud& points, int step, const std::vector<Eigen::Vector3d>& normals,
+          const std::vector<std::uint8_t>& border);
 
   [[nodiscard]] const geometry::Cloud& cloud() const { return cloud_; }          // PC_cum,t
   [[nodiscard]] const std::vector<int>& acquired_step() const { return step_; }  // per point
   [[nodiscard]] std::size_t size() const { return cloud_.size(); }
+  // Per point: unit normal (zero when none of its points had one) and 1 = patch border.
+  [[nodiscard]] std::vector<Eigen::Vector3d> normals() const;
+  [[nodiscard]] const std::vector<std::uint8_t>& boundary() const { return boundary_; }
   [[nodiscard]] double leaf() const { return leaf_; }
   [[nodiscard]] std::size_t raw_points() const { return raw_points_; }  // points before filtering
 
@@ -39,6 +49,8 @@ class ContactMap {
   std::vector<int> step_;
   std::vector<geometry::Vec3> sum_;
   std::vector<int> count_;
+  std::vector<geometry::Vec3> normal_sum_;
+  std::vector<std::uint8_t> boundary_;
   std::unordered_map<Eigen::Vector3i, int, KeyHash> index_;
   std::size_t raw_points_ = 0;
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "core/mapping/contact_normals.hpp"
 #include "core/mapping/step_contacts.hpp"
 
 namespace haptoscope::mapping {
@@ -26,9 +27,10 @@ StepMaps SessionMapper::add(const session::Step& step) {
 
   auto t0 = Clock::now();
   if (step.valid) {
-    const geometry::Cloud points = step_contact_points(step, sensors_, params_, /*contact_only=*/true);
-    out.new_contact_points = static_cast<int>(points.size());
-    out.new_voxels = contacts_.add(points, step.index);  // Eq 3.3 fusion into PC_cum,t
+    const ContactSamples samples = step_contact_samples(step, sensors_, params_);
+    out.new_contact_points = static_cast<int>(samples.points.size());
+    // Eq 3.3 fusion into PC_cum,t
+    out.new_voxels = contacts_.add(samples.points, step.index, samples.normals, samples.border);
   }
   out.fusion_ms = ms_since(t0);
 
@@ -48,6 +50,8 @@ StepMaps SessionMapper::add(const session::Step& step) {
 
   out.cumulative_cloud = contacts_.cloud();
   out.acquired_step = contacts_.acquired_step();
+  out.cumulative_normals = contacts_.normals();
+  out.cumulative_boundary = contacts_.boundary();
   return out;
 }
 

@@ -17,6 +17,10 @@ struct StepMaps {
   bool valid = true;                 // Step::valid; an invalid step leaves both maps as they were
   geometry::Cloud cumulative_cloud;  // PC_cum,t (believed world frame)
   std::vector<int> acquired_step;    // per point of cumulative_cloud: step it was first acquired at
+  // Per point of cumulative_cloud: unit outward normal fused from the Tactile Images' own sensel
+  // fits (contact_normals.hpp) and 1 = on a contact patch border (ContactMap::boundary).
+  std::vector<Eigen::Vector3d> cumulative_normals;
+  std::vector<std::uint8_t> cumulative_boundary;
   geometry::Cloud free_space_cloud;  // PC_free,t (Eq 3.4)
   Box box;                           // B of Eq 3.4
   int new_contact_points = 0;        // raw contact points of this step (pads used for contact)

@@ -26,6 +26,7 @@ class BatchRansacRecognizer final : public Recognizer {
     const geometry::Cloud no_free;
     const geometry::Cloud& free = input.free_cloud != nullptr ? *input.free_cloud : no_free;
     BatchRansacInput ransac_input{*input.contact_cloud, free, input.viewpoints};
+    set_tactile_inputs(ransac_input, input, params_);
     ransac_input.ops = &ops_;
     ransac_input.keep = params_.num_hypotheses;  // only the best np are used
     RansacRun run = run_ransac(ransac_input, db_, params_, ransac_seed(base_, input.step), cancel, out.times);

@@ -41,6 +41,7 @@ class BricpsfStatic final : public Recognizer {
 
     // Algorithm 1 line 8: S'_t = BatchRansac(PC_cum,t, PC_free,t).
     BatchRansacInput ransac_input{contact, free, input.viewpoints};
+    set_tactile_inputs(ransac_input, input, params_);
     ransac_input.ops = &ops_;
     ransac_input.keep = params_.num_hypotheses;  // only the best np are used
     RansacRun run = run_ransac(ransac_input, db_, params_, ransac_seed(base_, input.step), cancel, out.times);

@@ -90,11 +90,28 @@ void record_step(std::vector<TrackedHypothesis>& ranked, int step, IdCounter& id
   }
 }
 
+void set_tactile_inputs(BatchRansacInput& ransac, const StepInput& input, const RecognitionParams& params) {
+  if (input.contact_cloud == nullptr) return;
+  const std::size_t n = input.contact_cloud->size();
+  if (params.tactile_normals && input.normals != nullptr && input.normals->size() == n)
+    ransac.normals = input.normals;
+  if (params.patch_border_mask && input.boundary != nullptr && input.boundary->size() == n)
+    ransac.boundary = input.boundary;
+}
+
 RansacRun run_ransac(const BatchRansacInput& input, const database::Database& db,
                      const RecognitionParams& params, std::uint64_t seed, const std::atomic<bool>* cancel,
                      StageTimes& times) {
   RansacRun run;
   run.hypotheses = batch_ransac(input, db, params, seed, cancel, &run.stats, kThreads);
+  if (input.boundary != nullptr && run.stats.triplets_sampled == 0 && !run.stats.cancelled) {
+    // The patch interiors hold no triplet (the first steps of small patches): sample from every point
+    // rather than not at all.
+    add_ransac_times(times, run.stats);
+    BatchRansacInput unmasked = input;
+    unmasked.boundary = nullptr;
+    run.hypotheses = batch_ransac(unmasked, db, params, seed, cancel, &run.stats, kThreads);
+  }
   add_ransac_times(times, run.stats);
   return run;
 }

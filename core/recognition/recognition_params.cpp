@@ -36,6 +36,12 @@ constexpr ParamDescriptor kTable[] = {
   {"tactile_image_features", &P::tactile_image_features, "bool", 0.0, 1.0, false, "Eq 9.1",
    "input features from each Tactile Image's own points, fused by the running mean (§9.1), not from PC_cum; "
    "measured by `features rank`, not yet used by the recognition methods (only false is accepted)"},
+  {"tactile_normals", &P::tactile_normals, "bool", 0.0, 1.0, false, "§3",
+   "query normals from the pads that touched each point (the pad normal at recording time, averaged per "
+   "voxel; false: PCA on the cumulative cloud at normal_radius, flipped away from its centroid)"},
+  {"patch_border_mask", &P::patch_border_mask, "bool", 0.0, 1.0, false, "§4.3",
+   "points on the border of every contact patch that touched them are not triplet members (off by default: "
+   "with 6 small ground patches only ~20 % of the points are interior and the rate fell, docs/accuracy.md)"},
   {"triplet_min_dist", &P::triplet_min_dist, "m", 0.0, 1.0, false, "§4.3",
    "triplet points are pairwise farther apart than this"},
   {"triplet_dist_tol", &P::triplet_dist_tol, "m", 0.0, 0.1, true, "§4.3",

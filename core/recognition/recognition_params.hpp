@@ -25,6 +25,10 @@ struct RecognitionParams {
   double normal_radius = 0.007;         // m: normal estimation radius (§6.1.3, 12x6 sensors)
   double feature_radius = 0.010;        // m: FPFH radius (§6.1.3, 12x6 sensors)
   bool tactile_image_features = false;  // §9.1: input FPFH per Tactile Image fused by Eq 9.1, not PC_cum's
+  bool tactile_normals = true;     // §3: query normals = the normals of the pads that touched each point
+                                   // (false: PCA on PC_cum at normal_radius, flipped away from its centroid)
+  bool patch_border_mask = false;  // §4.3: points on contact patch borders are not triplet members (off:
+                                   // lowered the ground rate, docs/accuracy.md)
   // §4 Batch RANSAC
   double triplet_min_dist = 0.02;       // m: triplet points pairwise farther than this (not in the thesis)
   double triplet_dist_tol = 0.005;      // m: candidate pairwise distances match the input's within this

@@ -48,6 +48,11 @@ struct StepInput {
   const geometry::Cloud* free_cloud = nullptr;     // PC_free,t (may be empty; ignored when movable)
   const geometry::Cloud* new_points = nullptr;     // PC_new,t: this step's contact points (movable)
   const geometry::Cloud* viewpoints = nullptr;     // sensor positions for normal orientation (optional)
+  // Per point of contact_cloud (optional, from mapping::SessionMapper): unit outward normals from the
+  // pads that touched it (used when params.tactile_normals) and the patch-border mask (1 = border; used when
+  // params.patch_border_mask). nullptr or a size other than contact_cloud's: not used.
+  const std::vector<Eigen::Vector3d>* normals = nullptr;
+  const std::vector<std::uint8_t>* boundary = nullptr;
 };
 
 struct StageTimes {
