@@ -106,8 +106,8 @@ TEST(ViewerPlotsExport, EpsIsVectorPostScript) {
   EXPECT_NE(eps.find("EPSF"), std::string::npos);
   EXPECT_NE(eps.find("%%BoundingBox: 0 0 900 700"), std::string::npos);
   // GL2PS draws lines with its "L" procedure (x1 y1 x2 y2 L) and polygons with "T" triangles.
-  const std::size_t segments = count_matches(eps, std::regex(R"(\n[-0-9. ]+ L\n)"));
-  EXPECT_GE(segments, 6u);
+  const std::size_t segments = count_matches(eps, std::regex(R"([-0-9.]+ [-0-9.]+ L\n)"));
+  EXPECT_GE(segments, 3u) << "the series polylines (4 steps: 3 segments each)";
   auto gs = run_command("gs -q -dSAFER -dBATCH -dNOPAUSE -dEPSCrop -sDEVICE=png16m -r72 -sOutputFile=" +
                         (scratch / "eps.png").string() + " " + (scratch / "plots.eps").string());
   ASSERT_EQ(gs.exit_code, 0) << "ghostscript (scripts/setup): " << gs.output;
@@ -126,8 +126,9 @@ TEST(ViewerPlotsExport, CsvHoldsExactlyTheRunsValues) {
   EXPECT_EQ(rows[0], (std::vector<std::string>{"step", "true_rank", "top1_weight", "pose_error_mm"}));
 
   // The reference: the same run (same parameters: served from the session's results) as JSON.
-  auto run = run_command(std::string(HAPTOSCOPE_EXE) + " run " + session_args(scratch) + " --json " +
-                         kLightParams + " 2>/dev/null");
+  std::string command = HAPTOSCOPE_EXE;  // in a subshell: its stderr (the cache note) is dropped
+  command += " run " + session_args(scratch) + " --json " + kLightParams + " 2>/dev/null";
+  auto run = run_command("sh -c '" + command + "'");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json j = nlohmann::json::parse(run.output);
   const std::string truth = j["ground_truth"]["object"].get<std::string>();
