@@ -11,6 +11,7 @@
 #include "core/sensor/sensor_model.hpp"
 #include "widgets/colormap.hpp"
 #include "widgets/panel.hpp"
+#include "widgets/tactile_edges_overlay.hpp"
 #include "widgets/tactile_annotations.hpp"
 
 namespace haptoscope::widgets {
@@ -114,6 +115,8 @@ void draw_tactile_panel(PanelContext& ctx) {
   draw_colour_bar(foam_mm, threshold * foam_mm, std::max(1.0f, avail));
   ImGui::Text("step %d: %s, %zu images%s", step.index, step.action.c_str(), step.images.size(),
               step.valid ? "" : " (invalid step)");
+  ImGui::SameLine();
+  draw_tactile_edges_toggle(ctx);
   draw_tactile_annotation_toggle(ctx);
   ImGui::Separator();
 
@@ -142,7 +145,9 @@ void draw_tactile_panel(PanelContext& ctx) {
     ImGui::BeginGroup();
     ImGui::Text("%s%s", layout->name.c_str(), layout->used_for_contact ? "" : " (free space only)");
     const ImVec2 pad_corner = ImGui::GetCursorScreenPos();
+    const ImVec2 heatmap_corner = ImGui::GetCursorScreenPos();
     draw_heatmap(*layout, image, threshold, cell, ctx.ui.scale);
+    draw_tactile_edges(ctx, *layout, image, heatmap_corner, cell);
     annotate_tactile_pad(ctx, *layout, step.index, pad_corner, cell);  // masks, image labels
     ImGui::EndGroup();
     ++shown;
