@@ -55,6 +55,7 @@ struct PanelInfo {
 // The panels (one file each: widgets/<name>_panel.cpp).
 void draw_timeline_panel(PanelContext& ctx);
 void draw_tactile_panel(PanelContext& ctx);
+nlohmann::json save_tactile_settings(PanelContext& ctx);  // where each pad's heatmap was drawn
 void draw_hypotheses_panel(PanelContext& ctx);
 void draw_plots_panel(PanelContext& ctx);
 void draw_parameters_panel(PanelContext& ctx);

@@ -7,18 +7,31 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include "core/sensor/sensor_model.hpp"
 #include "widgets/colormap.hpp"
 #include "widgets/panel.hpp"
-#include "widgets/tactile_edges_overlay.hpp"
 #include "widgets/tactile_annotations.hpp"
+#include "widgets/tactile_edges_overlay.hpp"
 
 namespace haptoscope::widgets {
 
 namespace {
 
 ImU32 to_imgui(const Rgb& c) { return IM_COL32(c[0], c[1], c[2], 255); }
+
+// Where the last frame drew each pad's heatmap (image pixels, top-left origin), for figure recipes:
+// a figure says which pixels show which sensel (tests read the heatmap back through it).
+struct DrawnPad {
+  int sensor_id = 0;
+  int rows = 0, cols = 0;
+  float x = 0, y = 0, cell = 0;  // top-left corner and sensel size
+};
+
+struct TactilePanelState {
+  std::vector<DrawnPad> drawn;
+};
 
 struct SenselReading {
   double signal = 0.0;       // calibrated e_j
@@ -101,6 +114,8 @@ void draw_heatmap(const sensor::SensorLayout& layout, const sensor::TactileImage
 }  // namespace
 
 void draw_tactile_panel(PanelContext& ctx) {
+  auto& state = ctx.ui.panel_state<TactilePanelState>("tactile");
+  state.drawn.clear();
   const session::Session* s = ctx.model.session();
   if (!s || s->steps.empty()) {
     ImGui::TextDisabled("no session open");
@@ -146,12 +161,25 @@ void draw_tactile_panel(PanelContext& ctx) {
     ImGui::Text("%s%s", layout->name.c_str(), layout->used_for_contact ? "" : " (free space only)");
     const ImVec2 pad_corner = ImGui::GetCursorScreenPos();
     const ImVec2 heatmap_corner = ImGui::GetCursorScreenPos();
+    const ImVec2 corner = ImGui::GetCursorScreenPos();
+    state.drawn.push_back({layout->id, layout->rows, layout->cols, corner.x, corner.y, cell});
     draw_heatmap(*layout, image, threshold, cell, ctx.ui.scale);
     draw_tactile_edges(ctx, *layout, image, heatmap_corner, cell);
     annotate_tactile_pad(ctx, *layout, step.index, pad_corner, cell);  // masks, image labels
     ImGui::EndGroup();
     ++shown;
   }
+}
+
+nlohmann::json save_tactile_settings(PanelContext& ctx) {
+  nlohmann::json pads = nlohmann::json::array();
+  for (const DrawnPad& p : ctx.ui.panel_state<TactilePanelState>("tactile").drawn)
+    pads.push_back({{"sensor", p.sensor_id},
+                    {"rows", p.rows},
+                    {"cols", p.cols},
+                    {"origin", {p.x, p.y}},
+                    {"cell", p.cell}});
+  return {{"pads", pads}};  // what was drawn; nothing to restore (no load_settings)
 }
 
 }  // namespace haptoscope::widgets
