@@ -251,9 +251,13 @@ void ground_truth_gizmo_input(PanelContext& ctx, const CameraSettings& camera, I
     note_rect(std::string("scene.gizmo.translate.") + kAxisNames[i],
               {g.tips[i].x - r, g.tips[i].y - r, g.tips[i].x + r, g.tips[i].y + r});
     const auto& ring = g.rings[static_cast<std::size_t>(i)];
-    const auto far = std::max_element(ring.begin(), ring.end(), [&](ImVec2 p, ImVec2 q) {
-      return std::hypot(p.x - o->x, p.y - o->y) < std::hypot(q.x - o->x, q.y - o->y);
-    });
+    auto clearance = [&](ImVec2 p) {  // distance to the origin and the tips
+      float d = std::hypot(p.x - o->x, p.y - o->y);
+      for (const ImVec2& t : g.tips) d = std::min(d, std::hypot(p.x - t.x, p.y - t.y));
+      return d;
+    };
+    const auto far = std::max_element(ring.begin(), ring.end(),
+                                      [&](ImVec2 p, ImVec2 q) { return clearance(p) < clearance(q); });
     note_rect(std::string("scene.gizmo.rotate.") + kAxisNames[i],
               {far->x - 2, far->y - 2, far->x + 2, far->y + 2});
   }
@@ -297,10 +301,23 @@ void ground_truth_gizmo_input(PanelContext& ctx, const CameraSettings& camera, I
   const Handle h = handle_of(st.handle);
   const Eigen::Vector3d e = Eigen::Vector3d::Unit(h.axis);
   if (h.kind == HandleKind::translate) {
-    // The pointer's move projected on the axis's screen direction (pixels for L metres).
+    // The pointer's move along the axis's screen direction moves the origin's image by as much: the
+    // origin goes to the point of the axis line nearest to the ray through that pixel (exact under
+    // perspective).
     const float sx = g.tips[h.axis].x - o->x, sy = g.tips[h.axis].y - o->y;
     const float len2 = sx * sx + sy * sy;
-    const double along = len2 > 9.0f ? ((m.x - st.press.x) * sx + (m.y - st.press.y) * sy) / len2 * L : 0.0;
+    double along = 0.0;
+    if (len2 > 9.0f) {
+      const double k = ((m.x - st.press.x) * sx + (m.y - st.press.y) * sy) / len2;
+      const double qx = o->x + k * sx, qy = o->y + k * sy;
+      const Eigen::Vector3d ray = (project.forward + (qx - project.cx) / project.focal_px * project.right -
+                                   (qy - project.cy) / project.focal_px * project.up)
+                                      .normalized();
+      const Eigen::Vector3d w = O - project.eye;
+      const double b = e.dot(ray), denom = 1.0 - b * b;
+      if (denom > 1e-9) along = (b * ray.dot(w) - e.dot(w)) / denom;
+    }
+    (void)L;
     st.preview = st.start;
     st.preview.translation() += along * e;
   } else {

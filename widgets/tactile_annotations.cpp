@@ -53,15 +53,18 @@ void draw_pad_menu(PanelContext& ctx, PadMenuState& st, const sensor::SensorLayo
   ImGui::TextDisabled("label the image of step %d:", st.step);
   const auto found = a.image_labels.find({st.step, layout.id});
   const std::string* current = found == a.image_labels.end() ? nullptr : &found->second;
-  if (ImGui::MenuItem("(no label)", nullptr, !current, current != nullptr))
-    apply_annotation_edit(ctx, annotation::set_image_label(st.step, layout.id, std::nullopt));
-  for (const auto& [key, definition] : a.labels) {
-    if (key.first != annotation::LabelKind::image) continue;
-    const bool is = current && *current == key.second;
-    if (ImGui::MenuItem(key.second.c_str(), nullptr, is, !is))
-      apply_annotation_edit(ctx, annotation::set_image_label(st.step, layout.id, key.second));
-    note_item("tactile.menu.label." + key.second);
+  const bool clear = ImGui::MenuItem("(no label)", nullptr, !current, current != nullptr);
+  std::vector<std::string> names;  // a copy: an edit replaces the annotations being iterated
+  for (const auto& [key, definition] : a.labels)
+    if (key.first == annotation::LabelKind::image) names.push_back(key.second);
+  const std::optional<std::string> was = current ? std::optional(*current) : std::nullopt;
+  for (const std::string& name : names) {
+    const bool is = was && *was == name;
+    const bool chosen = ImGui::MenuItem(name.c_str(), nullptr, is, !is);
+    note_item("tactile.menu.label." + name);
+    if (chosen) apply_annotation_edit(ctx, annotation::set_image_label(st.step, layout.id, name));
   }
+  if (clear) apply_annotation_edit(ctx, annotation::set_image_label(st.step, layout.id, std::nullopt));
   ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8);
   ImGui::InputTextWithHint("##new_image_label", "custom label", &st.new_label);
   note_item("tactile.menu.custom");
