@@ -35,7 +35,7 @@ struct SceneLayers {
 struct ScenePanelState {
   std::unique_ptr<VtkView> view;
   std::unique_ptr<PointLayer> contacts, current, free_space, hypothesis, truth;
-  std::unique_ptr<SceneEdgesLayer> edges;  // cumulative 3-D edges (scene_edges_layer.hpp)
+  std::unique_ptr<SceneEdgesLayer> edges;               // cumulative 3-D edges (scene_edges_layer.hpp)
   std::shared_ptr<const engine::StepResult> built_for;  // the snapshot the layers show
   std::int64_t built_selection = -2;
   std::unique_ptr<SceneObjectLayers> surfaces;

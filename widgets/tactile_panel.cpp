@@ -159,13 +159,11 @@ void draw_tactile_panel(PanelContext& ctx) {
     if (shown % per_row != 0) ImGui::SameLine();
     ImGui::BeginGroup();
     ImGui::Text("%s%s", layout->name.c_str(), layout->used_for_contact ? "" : " (free space only)");
-    const ImVec2 pad_corner = ImGui::GetCursorScreenPos();
-    const ImVec2 heatmap_corner = ImGui::GetCursorScreenPos();
     const ImVec2 corner = ImGui::GetCursorScreenPos();
     state.drawn.push_back({layout->id, layout->rows, layout->cols, corner.x, corner.y, cell});
     draw_heatmap(*layout, image, threshold, cell, ctx.ui.scale);
-    draw_tactile_edges(ctx, *layout, image, heatmap_corner, cell);
-    annotate_tactile_pad(ctx, *layout, step.index, pad_corner, cell);  // masks, image labels
+    annotate_tactile_pad(ctx, *layout, step.index, corner, cell);  // masks, image labels
+    draw_tactile_edges(ctx, *layout, image, corner, cell);
     ImGui::EndGroup();
     ++shown;
   }
