@@ -77,7 +77,8 @@ struct Camera {
   }
 };
 
-TEST(ViewerAnnotationInput, DISABLED_DraggingTheGizmoMovesTheGroundTruthByTheDraggedAmountAndOneUndoRestoresIt) {
+TEST(ViewerAnnotationInput,
+     DISABLED_DraggingTheGizmoMovesTheGroundTruthByTheDraggedAmountAndOneUndoRestoresIt) {
   const fs::path scratch = scratch_dir();
   auto session = session::read_session((scratch / "box.hsession").string());
   ASSERT_TRUE(session.ok()) << session.error().message;
@@ -232,19 +233,22 @@ std::vector<int> flag_poles(const cv::Mat& img) {
   return poles;
 }
 
-// The centre x of the slider grab (ImGui dark style SliderGrab colour).
+// The centre x of the step slider's grab (ImGui dark style SliderGrab colour): the leftmost run of
+// columns holding it. The speed slider right of it has a grab of the same colour, so the span of all
+// such columns would reach into that one.
 double grab_centre(const cv::Mat& img) {
   const auto counts = colour_columns(img, 61, 133, 224, 6, 0, img.rows);
   int lo = -1, hi = -1;
-  for (int x = 0; x < img.cols; ++x)
-    if (counts[static_cast<std::size_t>(x)] >= 3) {
-      if (lo < 0) lo = x;
-      hi = x;
-    }
+  for (int x = 0; x < img.cols; ++x) {
+    const bool grab = counts[static_cast<std::size_t>(x)] >= 3;
+    if (grab && lo < 0) lo = x;
+    if (grab) hi = x;
+    if (!grab && lo >= 0) break;
+  }
   return lo < 0 ? -1.0 : 0.5 * (lo + hi);
 }
 
-TEST(ViewerAnnotationInput, DISABLED_BookmarkMarkersSitUnderTheSliderGrabAtTheirStepAndAClickJumpsThere) {
+TEST(ViewerAnnotationInput, BookmarkMarkersSitUnderTheSliderGrabAtTheirStepAndAClickJumpsThere) {
   const fs::path scratch = scratch_dir();
   // Without bookmarks: no flag.
   auto plain = render_script(scratch, "timeline", 1, "900x140", {{{"frames", 2}}}, "plain");
