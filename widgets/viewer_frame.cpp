@@ -132,7 +132,6 @@ FrameResult draw_menu(ViewerModel& model, ViewerUi& ui, float& menu_height) {
       ImGui::EndMenu();
     }
     draw_stale_results_indicator(model);
-    draw_stale_results_indicator(model);
     if (const LogLine* error = model.log().last_error()) {
       ImGui::SameLine(0, ImGui::GetFontSize() * 2);
       ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", error->text.c_str());

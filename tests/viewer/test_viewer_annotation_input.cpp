@@ -317,7 +317,11 @@ TEST(ViewerAnnotationInput, CtrlZAndTheEditMenuUndoWithTheAnnotationsPanelClosed
   fs::remove_all(scratch);
 }
 
-TEST(ViewerAnnotationInput, DISABLED_TheMenuBarNamesStaleResultsUntilReRun) {
+// The main menu bar's strip of a whole-window render at scale 1 (the panels below hold orange of
+// their own: the slab's lineage colour, the plots' step marker).
+cv::Mat menu_bar(const cv::Mat& window) { return window.rowRange(0, std::min(window.rows, 20)); }
+
+TEST(ViewerAnnotationInput, TheMenuBarNamesStaleResultsUntilReRun) {
   const fs::path scratch = scratch_dir();
   // Fresh: nothing stale, so there is no Re-run to click.
   auto fresh =
@@ -339,7 +343,8 @@ TEST(ViewerAnnotationInput, DISABLED_TheMenuBarNamesStaleResultsUntilReRun) {
                              "rerun");
   ASSERT_EQ(rerun.exit_code, 0) << rerun.output;
   EXPECT_EQ(annotations_of(scratch / "box.hsession")["sensel_masks"].size(), 1u);
-  EXPECT_LT(count_colour(read_png(scratch / "rerun.png"), 255, 140, 64, 30), 5) << "still stale after Re-run";
+  EXPECT_LT(count_colour(menu_bar(read_png(scratch / "rerun.png")), 255, 140, 64, 30), 5)
+      << "still stale after Re-run";
   // The same edit without Re-run: the menu bar says what is stale (orange text).
   auto stale = render_script(scratch, "window", 0, "1600x1000",
                              {{{"frames", 2}},
@@ -348,7 +353,8 @@ TEST(ViewerAnnotationInput, DISABLED_TheMenuBarNamesStaleResultsUntilReRun) {
                               {{"frames", 3}}},
                              "stale");
   ASSERT_EQ(stale.exit_code, 0) << stale.output;
-  EXPECT_GT(count_colour(read_png(scratch / "stale.png"), 255, 140, 64, 30), 50) << "no stale indicator";
+  EXPECT_GT(count_colour(menu_bar(read_png(scratch / "stale.png")), 255, 140, 64, 30), 50)
+      << "no stale indicator";
   fs::remove_all(scratch);
 }
 
