@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/annotation/annotation_edit.hpp"
 #include "widgets/annotation_sections.hpp"
@@ -87,6 +88,13 @@ float distance_to_segment(ImVec2 p, ImVec2 a, ImVec2 b) {
   const float len2 = vx * vx + vy * vy;
   const float t = len2 > 0 ? std::clamp((wx * vx + wy * vy) / len2, 0.0f, 1.0f) : 0.0f;
   return std::hypot(p.x - (a.x + t * vx), p.y - (a.y + t * vy));
+}
+
+float distance_to_ring(ImVec2 p, const std::array<ImVec2, kRingSegments>& ring) {
+  float d = std::numeric_limits<float>::max();
+  for (std::size_t k = 0; k < ring.size(); ++k)
+    d = std::min(d, distance_to_segment(p, ring[k], ring[(k + 1) % ring.size()]));
+  return d;
 }
 
 double wrap(double a) {
@@ -251,9 +259,12 @@ void ground_truth_gizmo_input(PanelContext& ctx, const CameraSettings& camera, I
     note_rect(std::string("scene.gizmo.translate.") + kAxisNames[i],
               {g.tips[i].x - r, g.tips[i].y - r, g.tips[i].x + r, g.tips[i].y + r});
     const auto& ring = g.rings[static_cast<std::size_t>(i)];
-    auto clearance = [&](ImVec2 p) {  // distance to the origin and the tips
+    auto clearance = [&](ImVec2 p) {  // distance to the origin, the tips and the other rings
       float d = std::hypot(p.x - o->x, p.y - o->y);
       for (const ImVec2& t : g.tips) d = std::min(d, std::hypot(p.x - t.x, p.y - t.y));
+      for (int j = 0; j < 3; ++j)
+        if (j != i && g.ring_visible[j])
+          d = std::min(d, distance_to_ring(p, g.rings[static_cast<std::size_t>(j)]));
       return d;
     };
     const auto far = std::max_element(ring.begin(), ring.end(),
@@ -269,14 +280,16 @@ void ground_truth_gizmo_input(PanelContext& ctx, const CameraSettings& camera, I
   if (st.handle < 0 && inside && editable(ctx.model) && ImGui::IsWindowHovered()) {
     for (int i = 0; i < 3 && st.hover < 0; ++i)
       if (std::hypot(m.x - g.tips[i].x, m.y - g.tips[i].y) <= r + 2) st.hover = i;
-    for (int i = 0; i < 3 && st.hover < 0; ++i) {
-      if (!g.ring_visible[i]) continue;
-      const auto& ring = g.rings[static_cast<std::size_t>(i)];
-      for (int k = 0; k < kRingSegments && st.hover < 0; ++k)
-        if (distance_to_segment(m, ring[static_cast<std::size_t>(k)],
-                                ring[static_cast<std::size_t>((k + 1) % kRingSegments)]) <=
-            kGrabDistance * scale)
+    if (st.hover < 0) {  // the nearest ring within reach (where two rings cross, the nearer one)
+      float nearest = kGrabDistance * scale;
+      for (int i = 0; i < 3; ++i) {
+        if (!g.ring_visible[i]) continue;
+        const float d = distance_to_ring(m, g.rings[static_cast<std::size_t>(i)]);
+        if (d <= nearest) {
+          nearest = d;
           st.hover = 3 + i;
+        }
+      }
     }
     for (int i = 0; i < 3 && st.hover < 0; ++i)
       if (distance_to_segment(m, *o, g.tips[i]) <= kGrabDistance * scale) st.hover = i;

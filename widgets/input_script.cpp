@@ -1,5 +1,7 @@
 #include "widgets/input_script.hpp"
 
+#include <cmath>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -125,9 +127,11 @@ Status InputPlayer::before_frame(ImGuiIO& io) {
   }
   if (phase_ == 3) {  // a drag: the pointer moves with the button held, then phase 2 releases
     const InputAction& act = actions_[next_ - 1];
-    io.MousePos.x += act.x / static_cast<float>(act.steps);
-    io.MousePos.y += act.y / static_cast<float>(act.steps);
-    if (--moves_left_ == 0) phase_ = 2;
+    // From the press point, not from the last position: ImGui floors io.MousePos every frame, so
+    // adding a fractional step to it would lose up to a pixel per step.
+    const float done = static_cast<float>(act.steps - --moves_left_) / static_cast<float>(act.steps);
+    io.MousePos = ImVec2(drag_from_.x + done * act.x, drag_from_.y + done * act.y);
+    if (moves_left_ == 0) phase_ = 2;
     return ok_status();
   }
   if (phase_ == 2) {  // release what the last frame pressed, then let one frame see the release
@@ -153,6 +157,7 @@ Status InputPlayer::before_frame(ImGuiIO& io) {
     } else if (act.kind == InputAction::Kind::drag) {
       io.MouseDown[0] = true;
       moves_left_ = act.steps;
+      drag_from_ = ImVec2(std::floor(io.MousePos.x), std::floor(io.MousePos.y));
       phase_ = 3;
     } else {
       io.MouseDown[act.kind == InputAction::Kind::click ? act.button : 0] = true;

@@ -62,6 +62,7 @@ class InputPlayer {
   std::size_t next_ = 0;
   int phase_ = 0;  // 0: start the next action; 1: press; 2: release; 3: drag moving
   int moves_left_ = 0;
+  ImVec2 drag_from_;  // where the drag pressed (ImGui floors the pointer each frame)
   int idle_left_ = 0;
   int pending_key_ = -1;
 };

@@ -11,10 +11,11 @@
 #include "core/session/session_store.hpp"
 #include "tests/viewer/viewer_test_support.hpp"
 
-// DISABLED_ tests fail today (issue 7, left for the next session): the gizmo drag moves the object
-// ~9 % less than the drag and a ring drag records no edit; bookmark flags are not under the grab
-// (the marker row's x mapping or the test's grab detection); the stale indicator's colour is still
-// present after Re-run (the Annotations tab's banner or a run that is not restarted).
+// Causes of the failures that kept three of these disabled (issue 7): the menu bar drew its stale
+// indicator twice (two Re-run buttons with one ID: the click did nothing); the bookmark test took the
+// speed slider's grab for part of the step slider's; scripted drags lost up to a pixel per step (ImGui
+// floors the pointer), the z ring's noted point lay within reach of the y ring, and the ring check
+// read a reference into a temporary JSON document.
 
 namespace haptoscope::viewer_test {
 namespace {
@@ -77,8 +78,7 @@ struct Camera {
   }
 };
 
-TEST(ViewerAnnotationInput,
-     DISABLED_DraggingTheGizmoMovesTheGroundTruthByTheDraggedAmountAndOneUndoRestoresIt) {
+TEST(ViewerAnnotationInput, DraggingTheGizmoMovesTheGroundTruthByTheDraggedAmountAndOneUndoRestoresIt) {
   const fs::path scratch = scratch_dir();
   auto session = session::read_session((scratch / "box.hsession").string());
   ASSERT_TRUE(session.ok()) << session.error().message;
@@ -96,14 +96,17 @@ TEST(ViewerAnnotationInput,
   ASSERT_GT(along_x.norm(), 5.0) << "the x axis is seen end-on";
   EXPECT_TRUE(annotations_of(scratch / "box.hsession")["ground_truth"]["poses"].empty());
 
-  // 2: drag the x arrow's tip 40 px along the axis's screen direction.
-  const Eigen::Vector2d drag = 40.0 * along_x.normalized();
+  // 2: drag the x arrow's tip ~40 px along the axis's screen direction, by whole pixels (ImGui floors
+  // the pointer): the origin follows the drag's component along the axis's image.
+  const Eigen::Vector2d axis_dir = along_x.normalized();
+  const Eigen::Vector2d pointer = (40.0 * axis_dir).array().round().matrix();
+  const Eigen::Vector2d drag = pointer.dot(axis_dir) * axis_dir;
   auto moved =
       render_script(scratch, "scene", 1, "800x600",
                     {{{"frames", 2}},
                      {{"click", "scene.gizmo"}},
                      {{"frames", 2}},
-                     {{"drag", "scene.gizmo.translate.x"}, {"by", {drag.x(), drag.y()}}, {"steps", 5}},
+                     {{"drag", "scene.gizmo.translate.x"}, {"by", {pointer.x(), pointer.y()}}, {"steps", 5}},
                      {{"frames", 2}}},
                     "moved");
   ASSERT_EQ(moved.exit_code, 0) << moved.output;
@@ -144,7 +147,8 @@ TEST(ViewerAnnotationInput,
                                {{"frames", 2}}},
                               "turned");
   ASSERT_EQ(turned.exit_code, 0) << turned.output;
-  const auto& turned_poses = annotations_of(scratch / "box.hsession")["ground_truth"]["poses"];
+  const nlohmann::json turned_poses = annotations_of(
+      scratch / "box.hsession")["ground_truth"]["poses"];  // a copy: the parsed document is a temporary
   ASSERT_EQ(turned_poses.size(), 3u);
   const Eigen::Matrix4d R = matrix_of(turned_poses[0]["T_world_object"]);
   EXPECT_TRUE((R.block<3, 1>(0, 3).isApprox(recorded.block<3, 1>(0, 3), 1e-12))) << "turns about its origin";
