@@ -21,7 +21,7 @@ class BatchRansacRecognizer final : public Recognizer {
     const bool has_input = input.contact_cloud != nullptr && !input.contact_cloud->empty();
     if (!input.valid || !has_input) {  // invalid step: the state stays (history records the step)
       record_step(state_, input.step, ids_);
-      return finish(out, t0);
+      return finish_step(out, state_, t0);
     }
     const geometry::Cloud no_free;
     const geometry::Cloud& free = input.free_cloud != nullptr ? *input.free_cloud : no_free;
@@ -30,33 +30,22 @@ class BatchRansacRecognizer final : public Recognizer {
     ransac_input.ops = &ops_;
     ransac_input.keep = params_.num_hypotheses;  // only the best np are used
     RansacRun run = run_ransac(ransac_input, db_, params_, ransac_seed(base_, input.step), cancel, out.times);
-    if (run.stats.cancelled) return cancelled(out, t0);
+    if (run.stats.cancelled) return cancel_step(out, state_, t0);
     std::vector<TrackedHypothesis> next =
         as_tracked(std::move(run.hypotheses), input.step, static_cast<std::size_t>(params_.num_hypotheses));
     if (with_icp_) {  // §6.1.4: Batch RANSAC + ICP (+ free space)
       if (!refine_icp(next, *input.contact_cloud, free, db_, params_, ops_, input.step, cancel, out.times))
-        return cancelled(out, t0);
+        return cancel_step(out, state_, t0);
       sort_ranked(next);
     }
     record_step(next, input.step, ids_);
     state_ = std::move(next);
-    return finish(out, t0);
+    return finish_step(out, state_, t0);
   }
 
   Method method() const override { return with_icp_ ? Method::batch_ransac_icp : Method::batch_ransac; }
 
  private:
-  StepOutput& finish(StepOutput& out, Clock::time_point t0) {
-    out.ranked = state_;
-    out.times.total_ms = ms_since(t0);
-    return out;
-  }
-  // A cancelled step keeps the previous state.
-  StepOutput cancelled(StepOutput& out, Clock::time_point t0) {
-    out.cancelled = true;
-    return finish(out, t0);
-  }
-
   const database::Database& db_;
   RecognitionParams params_;
   std::uint64_t base_;

@@ -61,7 +61,7 @@ class BricpsfMovable final : public Recognizer {
         input.new_points != nullptr && static_cast<int>(input.new_points->size()) > params_.min_valid_points;
     if (!input.valid || !enough) {  // invalid step: the state stays (history records the step)
       record_step(state_, input.step, ids_);
-      return finish(out, t0);
+      return finish_step(out, state_, t0);
     }
     const geometry::Cloud& pc_new = *input.new_points;
     contributed_.push_back({input.step, contributed_total() + static_cast<long long>(pc_new.size())});
@@ -98,7 +98,7 @@ class BricpsfMovable final : public Recognizer {
       out.times.icp_ms += icp_ms[k];
       out.times.evaluation_ms += eval_ms[k];
     }
-    if (!done) return cancelled(out, t0);
+    if (!done) return cancel_step(out, state_, t0);
 
     // New hypotheses from Batch RANSAC on PC_new,t; their map is PC_new,t.
     const geometry::Cloud no_free;
@@ -107,7 +107,7 @@ class BricpsfMovable final : public Recognizer {
     ransac_input.keep = params_.num_hypotheses;  // only the best np are used
     RansacRun run =
         run_ransac(ransac_input, db_, ransac_params_, ransac_seed(base_, input.step), cancel, out.times);
-    if (run.stats.cancelled) return cancelled(out, t0);
+    if (run.stats.cancelled) return cancel_step(out, state_, t0);
     const auto te = Clock::now();
     std::vector<TrackedHypothesis> fresh =
         as_tracked(std::move(run.hypotheses), input.step, static_cast<std::size_t>(params_.num_hypotheses));
@@ -142,23 +142,12 @@ class BricpsfMovable final : public Recognizer {
         resample(std::move(evolved), split.evolved, std::move(fresh), split.fresh);
     record_step(next, input.step, ids_);
     state_ = std::move(next);
-    return finish(out, t0);
+    return finish_step(out, state_, t0);
   }
 
   Method method() const override { return Method::bricpsf_movable; }
 
  private:
-  StepOutput& finish(StepOutput& out, Clock::time_point t0) {
-    out.ranked = state_;
-    out.times.total_ms = ms_since(t0);
-    return out;
-  }
-  // A cancelled step keeps the previous state.
-  StepOutput cancelled(StepOutput& out, Clock::time_point t0) {
-    out.cancelled = true;
-    return finish(out, t0);
-  }
-
   // Eq 5.6's pts (see the Decision above): contributed_ holds (step, total |PC_new| up to and
   // including that valid step), in step order.
   [[nodiscard]] long long contributed_total() const {

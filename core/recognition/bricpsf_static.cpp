@@ -26,7 +26,7 @@ class BricpsfStatic final : public Recognizer {
     const bool has_input = input.contact_cloud != nullptr && !input.contact_cloud->empty();
     if (!input.valid || !has_input) {  // invalid step: the state stays (history records the step)
       record_step(state_, input.step, ids_);
-      return finish(out, t0);
+      return finish_step(out, state_, t0);
     }
     const geometry::Cloud& contact = *input.contact_cloud;
     const geometry::Cloud no_free;
@@ -35,7 +35,7 @@ class BricpsfStatic final : public Recognizer {
     // Algorithm 1 lines 3-7: evolve S_{t-1} with ICP (limited) and Eq 5.1.
     std::vector<TrackedHypothesis> evolved = state_;
     if (!refine_icp(evolved, contact, free, db_, params_, ops_, input.step, cancel, out.times))
-      return cancelled(out, t0);
+      return cancel_step(out, state_, t0);
     for (TrackedHypothesis& h : evolved) h.hypothesis.origin = HypothesisOrigin::evolved;
     evolved = drop_near_duplicates(std::move(evolved));  // see hypothesis_state.hpp (§5.3.1)
 
@@ -45,7 +45,7 @@ class BricpsfStatic final : public Recognizer {
     ransac_input.ops = &ops_;
     ransac_input.keep = params_.num_hypotheses;  // only the best np are used
     RansacRun run = run_ransac(ransac_input, db_, params_, ransac_seed(base_, input.step), cancel, out.times);
-    if (run.stats.cancelled) return cancelled(out, t0);
+    if (run.stats.cancelled) return cancel_step(out, state_, t0);
     const auto np = static_cast<std::size_t>(params_.num_hypotheses);
     std::vector<TrackedHypothesis> fresh = as_tracked(std::move(run.hypotheses), input.step, np);
 
@@ -56,23 +56,12 @@ class BricpsfStatic final : public Recognizer {
         resample(std::move(evolved), split.evolved, std::move(fresh), split.fresh);
     record_step(next, input.step, ids_);
     state_ = std::move(next);
-    return finish(out, t0);
+    return finish_step(out, state_, t0);
   }
 
   Method method() const override { return Method::bricpsf; }
 
  private:
-  StepOutput& finish(StepOutput& out, Clock::time_point t0) {
-    out.ranked = state_;
-    out.times.total_ms = ms_since(t0);
-    return out;
-  }
-  // A cancelled step keeps the previous state.
-  StepOutput cancelled(StepOutput& out, Clock::time_point t0) {
-    out.cancelled = true;
-    return finish(out, t0);
-  }
-
   const database::Database& db_;
   RecognitionParams params_;
   std::uint64_t base_;

@@ -197,4 +197,15 @@ void add_ransac_times(StageTimes& times, const BatchRansacStats& stats) {
   times.evaluation_ms += 1e3 * stats.evaluation_s;
 }
 
+StepOutput& finish_step(StepOutput& out, const std::vector<TrackedHypothesis>& state, Clock::time_point t0) {
+  out.ranked = state;
+  out.times.total_ms = ms_since(t0);
+  return out;
+}
+
+StepOutput& cancel_step(StepOutput& out, const std::vector<TrackedHypothesis>& state, Clock::time_point t0) {
+  out.cancelled = true;
+  return finish_step(out, state, t0);
+}
+
 }  // namespace haptoscope::recognition::detail

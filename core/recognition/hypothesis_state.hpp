@@ -107,6 +107,12 @@ using Clock = std::chrono::steady_clock;
 [[nodiscard]] inline double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
+// The end of every method's step: the output ranks `state` (the state the step leaves) and records
+// the step's total time.
+StepOutput& finish_step(StepOutput& out, const std::vector<TrackedHypothesis>& state, Clock::time_point t0);
+// A cancelled step keeps the previous state: `state` is the one before the step.
+StepOutput& cancel_step(StepOutput& out, const std::vector<TrackedHypothesis>& state, Clock::time_point t0);
+
 // Adds Batch RANSAC's stages (features wall, pruning / registration / evaluation CPU over threads).
 void add_ransac_times(StageTimes& times, const BatchRansacStats& stats);
 
