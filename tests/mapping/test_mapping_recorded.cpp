@@ -44,12 +44,12 @@ class RecordedSession : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  session::Session record(const std::string& preset, recording::Strategy strategy) {
+  session::Session record(const std::string& preset, recording::Strategy strategy, int steps = 5) {
     recording::RecordOptions o;
     o.mesh_path = mesh_;
     o.preset = preset;
     o.strategy = strategy;
-    o.steps = 5;
+    o.steps = steps;
     o.seed = 5;
     o.out_path = (dir_ / (preset + ".hsession")).string();
     const auto summary = recording::record_session(o);
@@ -79,13 +79,13 @@ session::Session in_true_frame(session::Session s) {
 }
 
 void expect_consistent(const session::Session& s, double free_tolerance, double contact_tolerance) {
-  ASSERT_EQ(s.steps.size(), 5u);
+  ASSERT_GE(s.steps.size(), 5u);
   ASSERT_TRUE(s.has_ground_truth);
   const std::vector<StepMaps> maps = map_session(s);
-  ASSERT_EQ(maps.size(), 5u);
+  ASSERT_EQ(maps.size(), s.steps.size());
   const StepMaps& last = maps.back();
   ASSERT_GT(last.cumulative_cloud.size(), 20u);
-  // Only wholly free res_free cubes give a point: after 5 steps a few (2-3 here) of the 4 cm cubes.
+  // Only wholly free res_free cubes give a point: by the last step a few of the 4 cm cubes.
   ASSERT_GE(last.free_space_cloud.size(), 2u);
   const Pose T_object_world = s.ground_truth.T_world_object.back().inverse();  // static object
 
@@ -105,7 +105,7 @@ void expect_consistent(const session::Session& s, double free_tolerance, double 
           << "step " << m.step << ": free-space point " << p.transpose() << " within d_thresh of the surface";
       near_object += d < 0.05 ? 1 : 0;
     }
-    if (m.step == 4) {
+    if (m.step + 1 == static_cast<int>(maps.size())) {
       EXPECT_GT(near_object, 0) << "no free space near the object: the check would be vacuous";
     }
     EXPECT_TRUE(std::is_sorted(m.acquired_step.begin(), m.acquired_step.end()));
@@ -122,7 +122,9 @@ TEST_F(RecordedSession, UnderwaterFreeSpaceInTheTrueFrameStaysOutsideTheObject) 
 
 TEST_F(RecordedSession, GroundFreeSpaceInTheBelievedFrameStaysOutsideTheObject) {
   // The believed frame adds the 2 mm per-axis EEF error of each step (4 sigma over three axes).
-  const session::Session s = record("ground", recording::Strategy::wuc);
+  // Ground grasps sweep little free space per step (the distal pre-shape that touches most is kept):
+  // 10 steps leave a few wholly free 4 cm cubes near the object.
+  const session::Session s = record("ground", recording::Strategy::wuc, 10);
   expect_consistent(s, 0.5 * std::sqrt(3.0) * 0.01 + 4.0 * 0.002 * std::sqrt(3.0), 0.006);
 }
 
