@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/features/tactile_feature_fusion.hpp"
+
 namespace haptoscope::features {
 
 TactileImageFeatures tactile_image_features(const geometry::Cloud& points, const std::vector<bool>& on_border,
@@ -60,9 +62,7 @@ std::size_t TactileFeatureCloud::add(const TactileImageFeatures& image) {
     const int near = find_near(image.points[i]);
     if (near >= 0) {
       const std::size_t n = static_cast<std::size_t>(near);
-      const float counter = static_cast<float>(counters_[n]);
-      for (int b = 0; b < kFpfhSize; ++b)  // Eq 9.1
-        features_[n][b] = (counter * features_[n][b] + image.features[i][b]) / (counter + 1.0f);
+      running_mean_update(features_[n], counters_[n], image.features[i]);  // Eq 9.1
       counters_[n] += 1;
       continue;
     }

@@ -30,15 +30,17 @@ std::vector<Eigen::Vector3d> ContactMap::normals() const {
 }
 
 int ContactMap::add(const geometry::Cloud& points, int step, const std::vector<Eigen::Vector3d>& normals,
-                    const std::vector<std::uint8_t>& border) {
+                    const std::vector<std::uint8_t>& border, std::vector<int>* point_index) {
   if (normals.size() != points.size() || border.size() != points.size())
     throw std::invalid_argument("ContactMap::add: " + std::to_string(normals.size()) + " normals and " +
                                 std::to_string(border.size()) + " border flags for " +
                                 std::to_string(points.size()) + " points");
   int created = 0;
+  if (point_index != nullptr) point_index->assign(points.size(), -1);
   for (std::size_t k = 0; k < points.size(); ++k) {
     const geometry::Vec3& p = points[k];
     if (!p.allFinite()) continue;
+    if (point_index != nullptr) (*point_index)[k] = static_cast<int>(cloud_.size());  // if it is new
     const geometry::Vec3 n = normals[k].allFinite() ? normals[k] : geometry::Vec3::Zero();
     const std::uint8_t b = border[k] != 0 ? 1 : 0;
     ++raw_points_;
@@ -66,6 +68,7 @@ int ContactMap::add(const geometry::Cloud& points, int step, const std::vector<E
       continue;
     }
     const auto i = static_cast<std::size_t>(it->second);
+    if (point_index != nullptr) (*point_index)[k] = it->second;
     sum_[i] += p;
     ++count_[i];
     cloud_[i] = sum_[i] / count_[i];

@@ -28,8 +28,10 @@ class ContactMap {
   // its points' normals; a voxel is on a patch border unless one of its points came from an interior
   // sensel (a border seen from one touch may be the middle of another). Points added by the overload
   // above count as border points without a normal.
+  // With `point_index`, it receives per input point the index of the cumulative point it was fused
+  // into (-1 for a non-finite point): what Tactile-Image features are fused into (Eq 9.1).
   int add(const geometry::Cloud& points, int step, const std::vector<Eigen::Vector3d>& normals,
-          const std::vector<std::uint8_t>& border);
+          const std::vector<std::uint8_t>& border, std::vector<int>* point_index = nullptr);
 
   [[nodiscard]] const geometry::Cloud& cloud() const { return cloud_; }          // PC_cum,t
   [[nodiscard]] const std::vector<int>& acquired_step() const { return step_; }  // per point

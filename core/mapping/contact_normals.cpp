@@ -1,5 +1,7 @@
 #include "core/mapping/contact_normals.hpp"
 
+#include "core/features/tactile_feature_fusion.hpp"
+
 namespace haptoscope::mapping {
 
 std::vector<std::uint8_t> patch_border(const std::vector<sensor::ContactPoint>& points,
@@ -42,12 +44,18 @@ ContactSamples step_contact_samples(const session::Step& step,
         (static_cast<unsigned long long>(step.index) << 16U) ^ static_cast<unsigned long long>(slot);
     const std::vector<sensor::ContactPoint> local = sensor::contact_points_local(image, *layout, model, seed);
     const std::vector<std::uint8_t> border = patch_border(local, *layout);
+    std::vector<int> sensels;
+    for (const sensor::ContactPoint& p : local) sensels.push_back(p.sensel);
+    const std::vector<std::uint8_t> on_image_border =
+        features::image_border(sensels, layout->rows, layout->cols);
     const Eigen::Vector3d normal =
         (image.T_world_sensor.linear() * Eigen::Vector3d(0.0, 0.0, -1.0)).normalized();
     for (std::size_t i = 0; i < local.size(); ++i) {
       out.points.push_back(image.T_world_sensor * local[i].p_sensor);  // Eq 3.3
       out.normals.push_back(normal);
       out.border.push_back(border[i]);
+      out.image.push_back(static_cast<int>(slot));
+      out.image_border.push_back(on_image_border[i]);
     }
   }
   return out;

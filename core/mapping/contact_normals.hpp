@@ -24,6 +24,8 @@ struct ContactSamples {
   geometry::Cloud points;                // world frame, identical to step_contact_points(contact_only)
   std::vector<Eigen::Vector3d> normals;  // unit outward surface normal per point (world frame): the pad's -z
   std::vector<std::uint8_t> border;      // 1: the sensel is on its contact patch's border (§4.3)
+  std::vector<int> image;                // the point's Tactile Image: its slot in Step::images
+  std::vector<std::uint8_t> image_border;  // 1: the sensel is on the Tactile Image's border (§9.1.1)
 };
 
 // Per contact point of one image (contact_points_local order): 1 when one of its 4 grid neighbours is

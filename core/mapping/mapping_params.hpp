@@ -14,6 +14,10 @@ struct MappingParams {
   double prob_hit = 0.7;             // OctoMap occupancy update for a cell holding a contact point
   double prob_miss = 0.4;            // OctoMap occupancy update for a cell seen free at a step
   bool free_space_from_invalid_steps = false;  // false: an invalid step (Step::valid) changes no map
+  // §9.1: FPFH per Tactile Image (its own points, the pad normal) fused into PC_cum by Eq 9.1
+  // (features/tactile_feature_fusion.hpp); off: StepMaps carries no features.
+  bool tactile_image_features = false;
+  double feature_radius = 0.010;  // FPFH support radius of the Tactile-Image features (m)
 };
 
 }  // namespace haptoscope::mapping

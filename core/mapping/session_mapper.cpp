@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <type_traits>
 
 #include "core/mapping/contact_normals.hpp"
 #include "core/mapping/step_contacts.hpp"
@@ -12,6 +13,33 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// §9.1.2: the FPFH of every Tactile Image of the step from its own points (the pad normal), fused into
+// the cumulative points they went into by Eq 9.1. Returns the features per sample (zero on the border).
+std::vector<features::Fpfh> fuse_image_features(const ContactSamples& samples,
+                                                const std::vector<int>& point_index, double feature_radius,
+                                                features::TactileFeatureFusion& fusion) {
+  features::Fpfh zero;
+  zero.fill(0.0f);
+  std::vector<features::Fpfh> per_sample(samples.points.size(), zero);
+  for (std::size_t begin = 0; begin < samples.points.size();) {
+    std::size_t end = begin;
+    while (end < samples.points.size() && samples.image[end] == samples.image[begin]) ++end;
+    const auto range = [&](const auto& v) {
+      using V = std::decay_t<decltype(v)>;
+      return V(v.begin() + static_cast<std::ptrdiff_t>(begin), v.begin() + static_cast<std::ptrdiff_t>(end));
+    };
+    const geometry::Cloud points = range(samples.points);
+    const std::vector<features::Fpfh> f =
+        features::image_features(points, range(samples.normals), feature_radius);
+    const std::vector<std::uint8_t> border = range(samples.image_border);
+    fusion.add_image(range(point_index), f, border);  // Eq 9.1
+    for (std::size_t k = 0; k < f.size(); ++k)
+      if (border[k] == 0) per_sample[begin + k] = f[k];
+    begin = end;
+  }
+  return per_sample;
 }
 
 }  // namespace
@@ -30,7 +58,13 @@ StepMaps SessionMapper::add(const session::Step& step) {
     const ContactSamples samples = step_contact_samples(step, sensors_, params_);
     out.new_contact_points = static_cast<int>(samples.points.size());
     // Eq 3.3 fusion into PC_cum,t
-    out.new_voxels = contacts_.add(samples.points, step.index, samples.normals, samples.border);
+    std::vector<int> point_index;
+    out.new_voxels = contacts_.add(samples.points, step.index, samples.normals, samples.border, &point_index);
+    if (params_.tactile_image_features) {
+      tactile_features_.resize(contacts_.size());
+      out.step_features =
+          fuse_image_features(samples, point_index, params_.feature_radius, tactile_features_);
+    }
   }
   out.fusion_ms = ms_since(t0);
 
@@ -52,6 +86,10 @@ StepMaps SessionMapper::add(const session::Step& step) {
   out.acquired_step = contacts_.acquired_step();
   out.cumulative_normals = contacts_.normals();
   out.cumulative_boundary = contacts_.boundary();
+  if (params_.tactile_image_features) {
+    tactile_features_.resize(contacts_.size());
+    out.cumulative_features = tactile_features_.features();
+  }
   return out;
 }
 

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "core/features/tactile_feature_fusion.hpp"
 #include "core/geometry/pose.hpp"
 #include "core/mapping/contact_map.hpp"
 #include "core/mapping/free_space_map.hpp"
@@ -21,6 +22,12 @@ struct StepMaps {
   // fits (contact_normals.hpp) and 1 = on a contact patch border (ContactMap::boundary).
   std::vector<Eigen::Vector3d> cumulative_normals;
   std::vector<std::uint8_t> cumulative_boundary;
+  // MappingParams::tactile_image_features only (else empty). Per point of cumulative_cloud: the Eq 9.1
+  // running mean of the Tactile-Image FPFH of the images that observed it (all-zero when only border
+  // sensels did; features/tactile_feature_fusion.hpp). Per contact point of this step (the order of
+  // step_contact_points, PC_new of the movable method): its image's FPFH, all-zero on the image border.
+  std::vector<features::Fpfh> cumulative_features;
+  std::vector<features::Fpfh> step_features;
   geometry::Cloud free_space_cloud;  // PC_free,t (Eq 3.4)
   Box box;                           // B of Eq 3.4
   int new_contact_points = 0;        // raw contact points of this step (pads used for contact)
@@ -47,6 +54,7 @@ class SessionMapper {
   std::vector<session::SensorLayout> sensors_;
   MappingParams params_;
   ContactMap contacts_;
+  features::TactileFeatureFusion tactile_features_;  // params.tactile_image_features only
   FreeSpaceMap free_space_;
   int steps_ = 0;
 };
