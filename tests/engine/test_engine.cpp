@@ -2,26 +2,21 @@
 // progress), and the real methods end to end (determinism, cache hit) on a tiny recorded session.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <thread>
 
-#include "core/database/database_build.hpp"
 #include "core/engine/engine.hpp"
-#include "core/recording/recorder.hpp"
 #include "core/session/results_store.hpp"
 #include "core/session/session_store.hpp"
+#include "tests/engine/recorded_box_fixture.hpp"
 
 namespace haptoscope::engine {
 namespace {
 
-namespace fs = std::filesystem;
 using recognition::Method;
 using recognition::RecognitionParams;
 using recognition::TrackedHypothesis;
@@ -137,83 +132,28 @@ TEST(Metrics, SymmetricPoseErrorFactorsOutARotationAboutTheCylinderAxis) {
 
 // ---------------------------------------------------------------- fixtures
 
-void write_box(const fs::path& p, double hx, double hy, double hz) {
-  std::ofstream obj(p);
-  for (int i = 0; i < 8; ++i)
-    obj << "v " << ((i & 1) ? hx : -hx) << " " << ((i & 2) ? hy : -hy) << " " << ((i & 4) ? hz : -hz) << "\n";
-  obj << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
-}
+// One recorded session (box, ground preset, 4 steps) and one small database (box, slab) for the whole
+// suite; each test copies the session so the results table starts empty (tests/engine/recorded_box_fixture.hpp).
+using EngineTest = test::RecordedBoxTest<4, 7>;
 
-// One recorded session (box, ground preset) and one small database (box, slab) for the whole suite;
-// each test copies the session so the results table starts empty.
-class EngineTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("haptoscope_engine_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "meshes");
-    write_box(dir_ / "meshes" / "box.obj", 0.03, 0.02, 0.015);
-    write_box(dir_ / "meshes" / "slab.obj", 0.04, 0.04, 0.005);
+// A recogniser that proposes object 0 at a fixed pose, counts its calls and can be slow: delay_ms
+// per step, or kUntilCancelled (the step ends only on cancel; a 10-minute hang guard). `saw_cancel`
+// is set when a step ended because of the cancel flag.
+constexpr int kUntilCancelled = -1;
 
-    recording::RecordOptions o;
-    o.mesh_path = (dir_ / "meshes" / "box.obj").string();
-    o.preset = "ground";
-    o.steps = 4;
-    o.seed = 7;
-    o.out_path = (dir_ / "box.hsession").string();
-    auto rec = recording::record_session(o);
-    ASSERT_TRUE(rec.ok()) << rec.error().message;
-
-    auto inputs = database::inputs_from_paths({(dir_ / "meshes").string()}, "m", 0.0);
-    ASSERT_TRUE(inputs.ok()) << inputs.error().message;
-    auto built =
-        database::build_database(*inputs, database::DatabaseParams{}, (dir_ / "objects.hdb").string());
-    ASSERT_TRUE(built.ok()) << built.error().message;
-    auto db = database::load_database((dir_ / "objects.hdb").string());
-    ASSERT_TRUE(db.ok()) << db.error().message;
-    db_ = new database::Database(std::move(*db));
-  }
-  static void TearDownTestSuite() {
-    delete db_;
-    db_ = nullptr;
-    fs::remove_all(dir_);
-  }
-  void SetUp() override {
-    ASSERT_NE(db_, nullptr);
-    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    path_ = (dir_ / (name + ".hsession")).string();
-    fs::copy_file(dir_ / "box.hsession", path_, fs::copy_options::overwrite_existing);
-    auto s = session::read_session(path_);
-    ASSERT_TRUE(s.ok()) << s.error().message;
-    session_ = std::move(*s);
-  }
-
-  static RecognitionParams small_params() {
-    RecognitionParams p;  // a light BRICPSF so the test stays quick
-    p.num_hypotheses = 20;
-    p.num_triplets = 4;
-    p.registrations_per_triplet = 50;
-    p.pruning_neighbours = 300;
-    return p;
-  }
-
-  static inline fs::path dir_;
-  static inline database::Database* db_ = nullptr;
-  std::string path_;
-  session::Session session_;
-};
-
-// A recogniser that proposes object 0 at a fixed pose, counts its calls and can be slow.
 class FakeRecognizer : public recognition::Recognizer {
  public:
-  FakeRecognizer(std::atomic<int>* calls, int delay_ms) : calls_(calls), delay_ms_(delay_ms) {}
+  FakeRecognizer(std::atomic<int>* calls, int delay_ms, std::atomic<bool>* saw_cancel)
+      : calls_(calls), delay_ms_(delay_ms), saw_cancel_(saw_cancel) {}
   recognition::StepOutput step(const recognition::StepInput& input,
                                const std::atomic<bool>* cancel) override {
     ++*calls_;
     recognition::StepOutput out;
     out.step = input.step;
-    for (int i = 0; i < delay_ms_; ++i) {
+    const int delay_ms = delay_ms_ == kUntilCancelled ? 600000 : delay_ms_;
+    for (int i = 0; i < delay_ms; ++i) {
       if (cancel != nullptr && cancel->load()) {
+        if (saw_cancel_ != nullptr) *saw_cancel_ = true;
         out.cancelled = true;
         return out;
       }
@@ -239,11 +179,14 @@ class FakeRecognizer : public recognition::Recognizer {
  private:
   std::atomic<int>* calls_;
   int delay_ms_;
+  std::atomic<bool>* saw_cancel_;
 };
 
-Engine::RecognizerFactory fake_factory(std::atomic<int>* calls, int delay_ms) {
-  return [calls, delay_ms](Method, const database::Database&, const RecognitionParams&, std::uint64_t) {
-    return std::make_unique<FakeRecognizer>(calls, delay_ms);
+Engine::RecognizerFactory fake_factory(std::atomic<int>* calls, int delay_ms,
+                                       std::atomic<bool>* saw_cancel = nullptr) {
+  return [calls, delay_ms, saw_cancel](Method, const database::Database&, const RecognitionParams&,
+                                       std::uint64_t) {
+    return std::make_unique<FakeRecognizer>(calls, delay_ms, saw_cancel);
   };
 }
 
@@ -343,18 +286,21 @@ TEST_F(EngineTest, StoredRunOfAnotherCodeRevisionIsRecomputed) {
 
 TEST_F(EngineTest, CancelStopsTheRunAndStoresNothing) {
   std::atomic<int> calls{0};
+  std::atomic<bool> saw_cancel{false};
   Engine engine;
-  engine.set_recognizer_factory(fake_factory(&calls, 2000));  // 2 s per step unless cancelled
+  // The first step never ends by itself: the run can only finish through the cancel flag reaching
+  // the method mid-step (no clock involved; the fake's hang guard is 10 minutes).
+  engine.set_recognizer_factory(fake_factory(&calls, kUntilCancelled, &saw_cancel));
   ASSERT_TRUE(engine.start(session_, *db_, Method::bricpsf, RecognitionParams{}).ok());
   EXPECT_TRUE(engine.running());
   while (calls.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  const auto t0 = std::chrono::steady_clock::now();
   engine.cancel();
   const RunSummary s = engine.wait();
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));
+  EXPECT_TRUE(saw_cancel.load()) << "the step ended without seeing the cancel flag";
+  EXPECT_EQ(calls.load(), 1);  // no further step was started
   EXPECT_FALSE(engine.running());
   EXPECT_EQ(s.state, RunState::cancelled);
-  EXPECT_LT(engine.published(), 4);
+  EXPECT_EQ(engine.published(), 0);
   EXPECT_FALSE(s.stored);
   auto stored = session::load_results(path_, "bricpsf", recognition::params_hash(RecognitionParams{}));
   ASSERT_TRUE(stored.ok()) << stored.error().message;
