@@ -133,7 +133,8 @@ TEST(Metrics, SymmetricPoseErrorFactorsOutARotationAboutTheCylinderAxis) {
 // ---------------------------------------------------------------- fixtures
 
 // One recorded session (box, ground preset, 4 steps) and one small database (box, slab) for the whole
-// suite; each test copies the session so the results table starts empty (tests/engine/recorded_box_fixture.hpp).
+// suite; each test copies the session so the results table starts empty
+// (tests/engine/recorded_box_fixture.hpp).
 using EngineTest = test::RecordedBoxTest<4, 7>;
 
 // A recogniser that proposes object 0 at a fixed pose, counts its calls and can be slow: delay_ms
