@@ -28,6 +28,29 @@ std::optional<bool> annotated_validity(const Annotations& a, int step) {
 
 }  // namespace
 
+std::optional<session::GroundTruth> effective_ground_truth(const session::Session& session,
+                                                          const Annotations& a) {
+  if (!a.ground_truth_object) {
+    if (session.has_ground_truth) return session.ground_truth;
+    return std::nullopt;
+  }
+  const std::size_t n = session.steps.size();
+  if (!session.has_ground_truth && a.ground_truth_poses.size() != n) return std::nullopt;
+  session::GroundTruth out;
+  if (session.has_ground_truth) {
+    out = session.ground_truth;
+  } else {
+    out.T_world_object.assign(n, geometry::Pose::Identity());
+    for (const session::Step& s : session.steps) out.T_world_eef.push_back(s.T_world_eef);
+  }
+  if (out.object != *a.ground_truth_object) out.mesh_path.clear();
+  out.object = *a.ground_truth_object;
+  for (const auto& [step, T] : a.ground_truth_poses)
+    if (step >= 0 && static_cast<std::size_t>(step) < out.T_world_object.size())
+      out.T_world_object[static_cast<std::size_t>(step)] = T;
+  return out;
+}
+
 session::Session annotated_session(const session::Session& session, const Annotations& a) {
   session::Session out = session;
   for (session::Step& step : out.steps) {
@@ -40,23 +63,9 @@ session::Session annotated_session(const session::Session& session, const Annota
           image.signals[static_cast<std::size_t>(j)] = 0.0f;
     }
   }
-  if (a.ground_truth_object) {
-    const std::size_t n = out.steps.size();
-    const bool complete = a.ground_truth_poses.size() == n;
-    if (out.has_ground_truth || complete) {
-      if (!out.has_ground_truth) {
-        out.ground_truth.mesh_path.clear();
-        out.ground_truth.T_world_object.assign(n, geometry::Pose::Identity());
-        out.ground_truth.T_world_eef.clear();
-        for (const session::Step& s : out.steps) out.ground_truth.T_world_eef.push_back(s.T_world_eef);
-      }
-      if (out.ground_truth.object != *a.ground_truth_object) out.ground_truth.mesh_path.clear();
-      out.ground_truth.object = *a.ground_truth_object;
-      for (const auto& [step, T] : a.ground_truth_poses)
-        if (static_cast<std::size_t>(step) < n)
-          out.ground_truth.T_world_object[static_cast<std::size_t>(step)] = T;
-      out.has_ground_truth = true;
-    }
+  if (auto truth = effective_ground_truth(session, a)) {
+    out.ground_truth = std::move(*truth);
+    out.has_ground_truth = true;
   }
   return out;
 }

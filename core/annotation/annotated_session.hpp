@@ -2,6 +2,7 @@
 // How annotations feed the engine (issue 7): the session as recognition should see it, the hash of
 // what changes results (part of the results cache key), and whether stored results are stale.
 
+#include <optional>
 #include <string>
 
 #include "core/annotation/annotation_types.hpp"
@@ -18,6 +19,13 @@ namespace haptoscope::annotation {
 //   without an annotated pose keep the recorded pose; a session recorded without ground truth gets
 //   ground truth once every step has an annotated pose, with the true wrist pose = the believed one).
 [[nodiscard]] session::Session annotated_session(const session::Session& session, const Annotations& a);
+
+// The ground truth annotated_session gives the metrics, without copying the measurements: the
+// annotated object and poses over the recorded ones; nullopt when there is none (no recorded ground
+// truth and not every step annotated). What the viewer shows as ground truth (ghost, pose errors,
+// rank of the true object) while annotations are edited.
+[[nodiscard]] std::optional<session::GroundTruth> effective_ground_truth(const session::Session& session,
+                                                                          const Annotations& a);
 
 // 16 hex digits (FNV-1a 64) over the steps whose validity the annotations change and the masks, or
 // "" when the annotations change no result (so runs stored before annotating stay valid).

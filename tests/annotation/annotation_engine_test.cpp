@@ -3,12 +3,11 @@
 // truth, and the annotation hash in the cache key marks stored results stale.
 
 #include "core/annotation/annotated_session.hpp"
-#include "core/database/database_build.hpp"
 #include "core/engine/engine.hpp"
 #include "core/mapping/step_contacts.hpp"
-#include "core/recording/recorder.hpp"
 #include "core/sensor/sensor_model.hpp"
 #include "tests/annotation/annotation_test_util.hpp"
+#include "tests/engine/recorded_box_fixture.hpp"
 
 namespace haptoscope::annotation::test {
 namespace {
@@ -16,62 +15,10 @@ namespace {
 using recognition::Method;
 using recognition::RecognitionParams;
 
-void write_box(const fs::path& p, double hx, double hy, double hz) {
-  std::ofstream obj(p);
-  for (int i = 0; i < 8; ++i)
-    obj << "v " << ((i & 1) ? hx : -hx) << " " << ((i & 2) ? hy : -hy) << " " << ((i & 4) ? hz : -hz) << "\n";
-  obj << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
-}
-
-// One recorded session (box, ground preset, 5 steps) and a database (box, slab) for the suite.
-class AnnotatedEngine : public ::testing::Test {
+// One recorded session (box, ground preset, 5 steps) and a database (box, slab) for the suite
+// (tests/engine/recorded_box_fixture.hpp).
+class AnnotatedEngine : public haptoscope::test::RecordedBoxTest<5, 11> {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("haptoscope_annotated_engine_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "meshes");
-    write_box(dir_ / "meshes" / "box.obj", 0.03, 0.02, 0.015);
-    write_box(dir_ / "meshes" / "slab.obj", 0.04, 0.04, 0.005);
-    recording::RecordOptions o;
-    o.mesh_path = (dir_ / "meshes" / "box.obj").string();
-    o.preset = "ground";
-    o.steps = 5;
-    o.seed = 11;
-    o.out_path = (dir_ / "box.hsession").string();
-    auto rec = recording::record_session(o);
-    ASSERT_TRUE(rec.ok()) << rec.error().message;
-    auto inputs = database::inputs_from_paths({(dir_ / "meshes").string()}, "m", 0.0);
-    ASSERT_TRUE(inputs.ok()) << inputs.error().message;
-    auto built =
-        database::build_database(*inputs, database::DatabaseParams{}, (dir_ / "objects.hdb").string());
-    ASSERT_TRUE(built.ok()) << built.error().message;
-    auto db = database::load_database((dir_ / "objects.hdb").string());
-    ASSERT_TRUE(db.ok()) << db.error().message;
-    db_ = new database::Database(std::move(*db));
-  }
-  static void TearDownTestSuite() {
-    delete db_;
-    db_ = nullptr;
-    fs::remove_all(dir_);
-  }
-  void SetUp() override {
-    ASSERT_NE(db_, nullptr);
-    path_ =
-        (dir_ / (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".hsession"))
-            .string();
-    fs::copy_file(dir_ / "box.hsession", path_, fs::copy_options::overwrite_existing);
-    auto s = session::read_session(path_);
-    ASSERT_TRUE(s.ok()) << s.error().message;
-    session_ = std::move(*s);
-  }
-  static RecognitionParams small_params() {
-    RecognitionParams p;
-    p.num_hypotheses = 20;
-    p.num_triplets = 4;
-    p.registrations_per_triplet = 50;
-    p.pruning_neighbours = 300;
-    return p;
-  }
   // Runs BRICPSF on `s` and returns every snapshot.
   std::vector<std::shared_ptr<const engine::StepResult>> run(const session::Session& s,
                                                              const std::string& hash,
@@ -89,11 +36,6 @@ class AnnotatedEngine : public ::testing::Test {
     for (int k = 0; k < e.published(); ++k) out.push_back(e.at(k));
     return out;
   }
-
-  static inline fs::path dir_;
-  static inline database::Database* db_ = nullptr;
-  std::string path_;
-  session::Session session_;
 };
 
 // Brute force of Eq 3.1: sensels of the image with a calibrated signal above the threshold.
