@@ -29,7 +29,7 @@ std::optional<bool> annotated_validity(const Annotations& a, int step) {
 }  // namespace
 
 std::optional<session::GroundTruth> effective_ground_truth(const session::Session& session,
-                                                          const Annotations& a) {
+                                                           const Annotations& a) {
   if (!a.ground_truth_object) {
     if (session.has_ground_truth) return session.ground_truth;
     return std::nullopt;

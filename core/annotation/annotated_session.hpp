@@ -25,7 +25,7 @@ namespace haptoscope::annotation {
 // truth and not every step annotated). What the viewer shows as ground truth (ghost, pose errors,
 // rank of the true object) while annotations are edited.
 [[nodiscard]] std::optional<session::GroundTruth> effective_ground_truth(const session::Session& session,
-                                                                          const Annotations& a);
+                                                                         const Annotations& a);
 
 // 16 hex digits (FNV-1a 64) over the steps whose validity the annotations change and the masks, or
 // "" when the annotations change no result (so runs stored before annotating stay valid).
