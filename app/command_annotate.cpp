@@ -142,6 +142,8 @@ Result<RunSettings> run_settings(const ParsedArgs& a, const session::Session& s)
     if (!recognition::parse_method(*m, r.method))
       return Error{"--method: expected batch-ransac, batch-ransac-icp, bricpsf or bricpsf-movable, got \"" +
                    *m + "\""};
+  if (r.method == recognition::Method::parts)
+    return Error{"--method parts: recognition by parts runs in `haptoscope run` and the viewer only"};
   if (auto file = a.get("params")) {
     auto loaded = recognition::load_params(*file);
     if (!loaded) return loaded.error();

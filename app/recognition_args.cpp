@@ -23,6 +23,8 @@ Result<RecognitionArgs> recognition_args_from(const ParsedArgs& a) {
     if (!recognition::parse_method(*m, method))
       return Error{"--method: expected batch-ransac, batch-ransac-icp, bricpsf or bricpsf-movable, got \"" +
                    *m + "\""};
+    if (method == recognition::Method::parts)
+      return Error{"--method parts: recognition by parts runs in `haptoscope run` and the viewer only"};
     r.method = method;
   }
   if (auto file = a.get("params")) {

@@ -91,7 +91,7 @@ Result<FigureRecipe> recipe_from_json(const nlohmann::json& j, const std::string
   if (!text("database_hash", r.database_hash, false)) return fail("database_hash", "expected a string");
   std::string method;
   if (!text("method", method, true) || !recognition::parse_method(method, r.method))
-    return fail("method", "expected batch-ransac, batch-ransac-icp, bricpsf or bricpsf-movable");
+    return fail("method", "expected batch-ransac, batch-ransac-icp, bricpsf, bricpsf-movable or parts");
   if (j.contains("params")) {
     auto params = recognition::params_from_json(j["params"].dump(), source + ": params");
     if (!params) return params.error();

@@ -15,6 +15,7 @@
 #include "widgets/input_script.hpp"
 #include "widgets/lineage_view.hpp"
 #include "widgets/panel.hpp"
+#include "widgets/parts_hypotheses.hpp"
 
 namespace haptoscope::widgets {
 
@@ -133,6 +134,7 @@ void draw_hypotheses_panel(PanelContext& ctx) {
     log_weight_cell(logs.wt_free, h.evaluation.wt_free, "wt_free (Eq 5.4)");
     ImGui::TableNextColumn();
     ImGui::TextUnformatted(recognition::to_string(h.origin));
+    describe_part_fitting(ctx.model, snap->step, i);  // hover: the region / part matches it came from
     ImGui::TableNextColumn();
     ImGui::Text("%d", h.origin_step >= 0 ? snap->step - h.origin_step : 0);
     const geometry::Pose correction =

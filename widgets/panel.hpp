@@ -75,4 +75,7 @@ void draw_hypothesis_map_panel(PanelContext& ctx);  // issue 5: hypothesis_map_p
 nlohmann::json save_hypothesis_map_settings(PanelContext& ctx);
 void load_hypothesis_map_settings(PanelContext& ctx, const nlohmann::json& settings);
 
+void draw_parts_panel(PanelContext& ctx);  // issue 6: parts_panel.cpp (regions, part matches, Fig. 9.6)
+nlohmann::json save_parts_settings(PanelContext& ctx);
+void load_parts_settings(PanelContext& ctx, const nlohmann::json& settings);
 }  // namespace haptoscope::widgets

@@ -25,6 +25,7 @@ const std::array kPanels = {
               save_hypothesis_map_settings, load_hypothesis_map_settings, movable_run},
     PanelInfo{"lineage", "Lineage", slot::bottom_left, draw_lineage_panel, save_lineage_settings,
               load_lineage_settings},
+    PanelInfo{"parts", "Parts", slot::center, draw_parts_panel, save_parts_settings, load_parts_settings},
 };
 }  // namespace
 

@@ -26,7 +26,7 @@ struct ParametersPanelState {
 
 constexpr recognition::Method kMethods[] = {
     recognition::Method::batch_ransac, recognition::Method::batch_ransac_icp, recognition::Method::bricpsf,
-    recognition::Method::bricpsf_movable};
+    recognition::Method::bricpsf_movable, recognition::Method::parts};
 
 void describe(const recognition::ParamDescriptor& d, const std::string& default_text) {
   if (!ImGui::IsItemHovered()) return;

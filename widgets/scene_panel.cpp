@@ -11,6 +11,7 @@
 
 #include "widgets/ground_truth_gizmo.hpp"
 #include "widgets/panel.hpp"
+#include "widgets/parts_scene_layer.hpp"
 #include "widgets/point_layer.hpp"
 #include "widgets/scene_edges_layer.hpp"
 #include "widgets/scene_object_layers.hpp"
@@ -35,6 +36,7 @@ struct SceneLayers {
 struct ScenePanelState {
   std::unique_ptr<VtkView> view;
   std::unique_ptr<PointLayer> contacts, current, free_space, hypothesis, truth;
+  std::unique_ptr<PartsSceneLayer> regions;  // recognition by parts (parts_scene_layer.hpp)
   std::unique_ptr<SceneEdgesLayer> edges;               // cumulative 3-D edges (scene_edges_layer.hpp)
   std::shared_ptr<const engine::StepResult> built_for;  // the snapshot the layers show
   std::int64_t built_selection = -2;
@@ -50,6 +52,7 @@ void create_view(ScenePanelState& s) {
   s.view = std::make_unique<VtkView>();
   vtkRenderer* r = s.view->renderer();
   s.edges = std::make_unique<SceneEdgesLayer>(r);
+  s.regions = std::make_unique<PartsSceneLayer>(r);
   s.surfaces = std::make_unique<SceneObjectLayers>(r);
   s.free_space = std::make_unique<PointLayer>(r);
   s.truth = std::make_unique<PointLayer>(r);
@@ -206,6 +209,8 @@ void draw_scene_panel(PanelContext& ctx) {
   ImGui::SameLine();
   s.edges->draw_toggle();
   s.edges->update(ctx.model, s.layers.point_size * ctx.ui.scale);
+  s.regions->draw_toggle(ctx.model);
+  s.regions->update(ctx.model, s.layers.point_size * ctx.ui.scale);
   if (s.built_for != ctx.model.current() || s.built_selection != ctx.model.selected_id() ||
       !s.surfaces_complete || s.built_surface.pad_images != s.layers.surface.pad_images ||
       s.built_surface.residual_range_mm != s.layers.surface.residual_range_mm)

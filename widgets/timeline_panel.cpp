@@ -10,6 +10,7 @@
 
 #include "widgets/input_script.hpp"
 #include "widgets/panel.hpp"
+#include "widgets/parts_timeline_markers.hpp"
 #include "widgets/step_events.hpp"
 #include "widgets/timeline_annotations.hpp"
 
@@ -105,6 +106,7 @@ void draw_timeline_panel(PanelContext& ctx) {
   ImGui::SetCursorScreenPos(ImVec2(slider_x, ImGui::GetCursorScreenPos().y));
   draw_markers(ctx, first, slider_step_x(slider_x, slider_w, steps, steps - 1) - first, steps);
   draw_timeline_annotations(ctx, slider_x, slider_w, steps);  // bookmarks and step labels
+  draw_request_markers(ctx, slider_x, slider_w, steps);       // the recogniser's recorded requests
 }
 
 }  // namespace haptoscope::widgets

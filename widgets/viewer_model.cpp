@@ -9,7 +9,7 @@
 
 namespace haptoscope::widgets {
 
-ViewerModel::ViewerModel() = default;
+ViewerModel::ViewerModel() { engine_.set_recognizer_factory(parts_run_->factory()); }
 
 ViewerModel::~ViewerModel() {
   engine_.cancel();
@@ -72,6 +72,11 @@ Status ViewerModel::restart_engine() {
   run_session_ = annotation::annotated_session(*session_, run_annotations_);
   engine::RunOptions options;
   options.annotation_hash = annotation::results_hash(*session_, run_annotations_);
+  if (method_ == recognition::Method::parts) {  // the parts views are not part of a stored run
+    options.use_cache = false;
+    options.store = false;
+  }
+  parts_run_->prepare(&run_session_, database_path_);
   Status started = engine_.start(run_session_, *database_, method_, params_, std::nullopt, options);
   summary_ = engine_.summary();
   last_state_ = summary_.state;
@@ -107,6 +112,13 @@ void ViewerModel::set_params(const recognition::RecognitionParams& params) {
 }
 
 void ViewerModel::set_method(recognition::Method method) {
+  // The region filters have their own defaults (docs/parts.md): switch between the two default sets.
+  const std::string hash = recognition::params_hash(params_);
+  const bool to_parts = method == recognition::Method::parts, from_parts = method_ == recognition::Method::parts;
+  if (to_parts && !from_parts && hash == recognition::params_hash(recognition::RecognitionParams{}))
+    params_ = parts::PartsParams{}.filter;
+  else if (from_parts && !to_parts && hash == recognition::params_hash(parts::PartsParams{}.filter))
+    params_ = recognition::RecognitionParams{};
   method_ = method;
   method_explicit_ = true;
   if (session_ && database_) (void)restart_engine();
@@ -138,6 +150,7 @@ void ViewerModel::poll() {
         break;
       case engine::RunState::failed:
         log_.error("recognition failed: " + summary_.error);
+        if (!parts_run_->error().empty()) log_.error("recognition by parts: " + parts_run_->error());
         break;
       default:
         break;

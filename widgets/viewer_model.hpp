@@ -18,6 +18,7 @@
 #include "core/recognition/recognition_params.hpp"
 #include "core/recognition/recognizer.hpp"
 #include "core/session/session_types.hpp"
+#include "widgets/parts_run.hpp"
 #include "widgets/viewer_log.hpp"
 
 namespace haptoscope::widgets {
@@ -68,6 +69,8 @@ class ViewerModel {
   // The selected hypothesis in the current snapshot (nullptr if none or not in the top list).
   [[nodiscard]] const recognition::TrackedHypothesis* selected_hypothesis() const;
   [[nodiscard]] int selected_rank() const;  // 0-based rank of the selection in current(), -1 if absent
+  // Recognition by parts (method parts): per step the regions, part matches, edges (parts_run.hpp).
+  [[nodiscard]] const PartsRun& parts_run() const { return *parts_run_; }
   [[nodiscard]] ViewerLog& log() { return log_; }
   [[nodiscard]] const ViewerLog& log() const { return log_; }
 
@@ -95,6 +98,7 @@ class ViewerModel {
   std::unique_ptr<annotation::AnnotationStore> annotations_;
   session::Session run_session_;             // the annotated session the engine runs on (outlives the run)
   annotation::Annotations run_annotations_;  // what the running results honour
+  std::unique_ptr<PartsRun> parts_run_ = std::make_unique<PartsRun>();  // the engine's parts recogniser
   engine::Engine engine_;                    // declared after the documents: destroyed (joined) first
   recognition::Method method_ = recognition::Method::bricpsf;
   bool method_explicit_ = false;

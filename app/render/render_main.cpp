@@ -12,6 +12,7 @@
 #include "app/cli_args.hpp"
 #include "app/render/figure_output.hpp"
 #include "app/render/headless_renderer.hpp"
+#include "core/parts/part_params.hpp"
 #include "widgets/panel.hpp"
 
 namespace {
@@ -28,7 +29,7 @@ const std::vector<FlagSpec> kRenderFlags = {
     {"panel", true, "NAME: one panel filling the image (scene, ...), or window (default)"},
     {"size", true, "WxH: image size at scale 1 (default 1600x1000; one panel: 900x700)"},
     {"scale", true, "S: 1, 2, 3 or 4; re-renders with fonts, sizes and pixels multiplied by S (default 1)"},
-    {"method", true, "batch-ransac|batch-ransac-icp|bricpsf|bricpsf-movable (default: the session's)"},
+    {"method", true, "batch-ransac|batch-ransac-icp|bricpsf|bricpsf-movable|parts (default: the session's)"},
     {"params", true, "FILE.json: recognition parameters (keys as in METHOD.md)"},
     {"set", true, "name=value: override one parameter (repeatable)"},
     {"select", true, "ID: the selected hypothesis (default: none, the scene shows the top-1)"},
@@ -90,8 +91,10 @@ Result<FigureRecipe> recipe_from_args(const haptoscope::app::ParsedArgs& a) {
     return Error{"--size x --scale: at most 16384 pixels per side"};
   if (auto m = a.get("method"))
     if (!rec::parse_method(*m, r.method))
-      return Error{"--method: expected batch-ransac, batch-ransac-icp, bricpsf or bricpsf-movable, got \"" +
+      return Error{"--method: expected batch-ransac, batch-ransac-icp, bricpsf, bricpsf-movable or parts, got \"" +
                    *m + "\""};
+  // parts: the region filters' defaults (docs/parts.md), as `haptoscope run --method parts`.
+  if (r.method == rec::Method::parts) r.params = haptoscope::parts::PartsParams{}.filter;
   if (auto file = a.get("params")) {
     auto loaded = rec::load_params(*file);
     if (!loaded) return loaded.error();

@@ -13,6 +13,7 @@ namespace haptoscope::recognition {
 enum class HypothesisOrigin : std::uint8_t {
   ransac,   // sampled by Batch RANSAC at step origin_step
   evolved,  // carried over and refined by BRICPSF (ICP)
+  part_fitting,  // an object hypothesis of recognition by parts (part fitting, thesis §9.3.4)
 };
 
 struct Hypothesis {
@@ -38,7 +39,9 @@ struct Hypothesis {
 }
 
 [[nodiscard]] inline const char* to_string(HypothesisOrigin origin) {
-  return origin == HypothesisOrigin::ransac ? "ransac" : "evolved";
+  return origin == HypothesisOrigin::ransac    ? "ransac"
+         : origin == HypothesisOrigin::evolved ? "evolved"
+                                               : "part-fitting";
 }
 
 }  // namespace haptoscope::recognition

@@ -8,11 +8,12 @@
 namespace haptoscope::recognition {
 namespace {
 
-constexpr std::array<std::pair<Method, const char*>, 4> kNames{{
+constexpr std::array<std::pair<Method, const char*>, 5> kNames{{
     {Method::batch_ransac, "batch-ransac"},
     {Method::batch_ransac_icp, "batch-ransac-icp"},
     {Method::bricpsf, "bricpsf"},
     {Method::bricpsf_movable, "bricpsf-movable"},
+    {Method::parts, "parts"},
 }};
 
 }  // namespace

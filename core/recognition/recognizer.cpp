@@ -23,6 +23,8 @@ std::unique_ptr<Recognizer> make_recognizer(Method method, const database::Datab
       return detail::make_bricpsf_static(db, params, seed, ops);
     case Method::bricpsf_movable:
       return detail::make_bricpsf_movable(db, params, seed, ops);
+    case Method::parts:  // needs the part database (core/parts): the engine gets it from a factory
+      return nullptr;
   }
   return nullptr;
 }

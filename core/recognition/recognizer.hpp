@@ -22,7 +22,9 @@ namespace haptoscope::recognition {
 
 class HypothesisOps;  // hypothesis_ops.hpp
 
-enum class Method { batch_ransac, batch_ransac_icp, bricpsf, bricpsf_movable };
+// parts: recognition by parts (core/parts, thesis §9.3); make_recognizer has no recogniser for it (it needs
+// the part database): the viewer gives the engine one through Engine::set_recognizer_factory.
+enum class Method { batch_ransac, batch_ransac_icp, bricpsf, bricpsf_movable, parts };
 [[nodiscard]] bool parse_method(const std::string& text, Method& out);  // "batch-ransac", ...
 [[nodiscard]] const char* to_string(Method method);
 
