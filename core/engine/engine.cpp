@@ -79,6 +79,8 @@ mapping::MappingParams mapping_params_for(const recognition::RecognitionParams& 
   m.res_free = params.res_free;
   m.contact_threshold = params.contact_threshold;
   m.sigma_sensel = params.sigma_sensel;
+  m.tactile_image_features = params.tactile_image_features;  // §9.1 (Eq 9.1)
+  m.feature_radius = params.feature_radius;
   return m;
 }
 
@@ -359,6 +361,8 @@ void Engine::run(const Job& job) {
     input.new_points = &new_points;
     input.normals = &maps.cumulative_normals;    // pad normals (params.tactile_normals)
     input.boundary = &maps.cumulative_boundary;  // patch borders (params.patch_border_mask)
+    input.features = &maps.cumulative_features;  // Eq 9.1 (params.tactile_image_features)
+    input.new_point_features = &maps.step_features;
     const auto t1 = std::chrono::steady_clock::now();
     recognition::StepOutput out = recognizer->step(input, &cancel_);
     const double recognition_ms = ms_since(t1);

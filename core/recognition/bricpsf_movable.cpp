@@ -103,6 +103,9 @@ class BricpsfMovable final : public Recognizer {
     // New hypotheses from Batch RANSAC on PC_new,t; their map is PC_new,t.
     const geometry::Cloud no_free;
     BatchRansacInput ransac_input{pc_new, no_free, input.viewpoints};
+    if (params_.tactile_image_features && input.new_point_features != nullptr &&
+        input.new_point_features->size() == pc_new.size())
+      ransac_input.features = input.new_point_features;  // §9.1: each image's own FPFH
     ransac_input.ops = &ops_;
     ransac_input.keep = params_.num_hypotheses;  // only the best np are used
     RansacRun run =

@@ -71,8 +71,9 @@ struct RansacRun {
   std::vector<Hypothesis> hypotheses;  // best first
   BatchRansacStats stats;
 };
-// The step's per-point normals (params.tactile_normals) and patch-border mask
-// (params.patch_border_mask) into `ransac`, where the step input has them for every contact point.
+// The step's per-point normals (params.tactile_normals), patch-border mask (params.patch_border_mask)
+// and Tactile-Image features (params.tactile_image_features) into `ransac`, where the step input has
+// them for every contact point.
 void set_tactile_inputs(BatchRansacInput& ransac, const StepInput& input, const RecognitionParams& params);
 
 // Batch RANSAC; with a boundary mask that leaves no triplet, once more without the mask.

@@ -34,8 +34,8 @@ constexpr ParamDescriptor kTable[] = {
   {"feature_radius", &P::feature_radius, "m", 0.0, 0.1, true, "§4.1",
    "FPFH support radius"},
   {"tactile_image_features", &P::tactile_image_features, "bool", 0.0, 1.0, false, "Eq 9.1",
-   "input features from each Tactile Image's own points, fused by the running mean (§9.1), not from PC_cum; "
-   "measured by `features rank`, not yet used by the recognition methods (only false is accepted)"},
+   "input features from each Tactile Image's own points (pad normal, border sensels excluded), fused into "
+   "PC_cum by the running mean (§9.1), not from PC_cum; every method (docs/accuracy.md)"},
   {"tactile_normals", &P::tactile_normals, "bool", 0.0, 1.0, false, "§3",
    "query normals from the pads that touched each point (the pad normal at recording time, averaged per "
    "voxel; false: PCA on the cumulative cloud at normal_radius, flipped away from its centroid)"},
@@ -207,11 +207,6 @@ Status validate(const RecognitionParams& params) {
     return Error{"parameter 'penalty_pts_min' = " + format_number(params.penalty_pts_min) +
                  " exceeds 'penalty_pts_max' = " + format_number(params.penalty_pts_max) +
                  ": valid range [0, penalty_pts_max] (Eq 5.6)"};
-  }
-  if (params.tactile_image_features) {  // docs/parts.md: the methods still take PC_cum's features
-    return Error{
-        "parameter 'tactile_image_features' = true is not supported by the recognition methods yet "
-        "(`haptoscope features rank` measures it, docs/parts.md): valid value false"};
   }
   return ok_status();
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/common/result.hpp"
+#include "core/features/fpfh.hpp"
 #include "core/geometry/pose.hpp"
 #include "core/recognition/hypothesis.hpp"
 #include "core/recognition/recognition_params.hpp"
@@ -55,6 +56,11 @@ struct StepInput {
   // params.patch_border_mask). nullptr or a size other than contact_cloud's: not used.
   const std::vector<Eigen::Vector3d>* normals = nullptr;
   const std::vector<std::uint8_t>* boundary = nullptr;
+  // Tactile-Image features (§9.1, used when params.tactile_image_features; mapping::StepMaps): per point
+  // of contact_cloud the Eq 9.1 running mean, per point of new_points its image's FPFH (all-zero:
+  // seen only by border sensels, never a triplet member). nullptr or another size: not used.
+  const std::vector<features::Fpfh>* features = nullptr;
+  const std::vector<features::Fpfh>* new_point_features = nullptr;
 };
 
 struct StageTimes {

@@ -87,12 +87,6 @@ TEST(RecognitionParams, ValidationNamesParameterAndRange) {
   s = validate(p);
   ASSERT_FALSE(s.ok());
   EXPECT_TRUE(contains(s.error().message, "penalty_pts_min")) << s.error().message;
-
-  p = {};  // a switch the methods do not honour yet is refused, not silently ignored
-  p.tactile_image_features = true;
-  s = validate(p);
-  ASSERT_FALSE(s.ok());
-  EXPECT_TRUE(contains(s.error().message, "tactile_image_features")) << s.error().message;
 }
 
 TEST(RecognitionParams, SetParamParsesEveryType) {
