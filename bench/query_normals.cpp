@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/truth_sessions.hpp"
 #include "core/database/database.hpp"
 #include "core/features/fpfh.hpp"
 #include "core/mapping/session_mapper.hpp"
@@ -32,10 +33,7 @@ using namespace haptoscope;
 
 namespace {
 
-[[noreturn]] void die(const std::string& m) {
-  std::fprintf(stderr, "bench_query_normals: %s\n", m.c_str());
-  std::exit(1);
-}
+constexpr const char* kTool = "bench_query_normals";
 
 struct Figures {
   double median_deg = 0.0;
@@ -65,16 +63,9 @@ Figures measure(const geometry::Cloud& cloud, const std::vector<Eigen::Vector3d>
     f.same_side = static_cast<double>(same) / static_cast<double>(angles.size());
   }
   const std::vector<features::Fpfh> feats = features::compute_fpfh(cloud, normals, params.feature_radius);
-  const geometry::Cloud& coarse = db.objects[static_cast<std::size_t>(object)].model.coarse_points;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (std::all_of(feats[i].begin(), feats[i].end(), [](float v) { return v == 0.0f; })) continue;
-    const geometry::Vec3 q = T_object_world * cloud[i];
-    bool ok = false;
-    for (const features::FeatureMatch& m : db.feature_index.nearest(feats[i], w))
-      if (m.ref.object == object && (coarse[static_cast<std::size_t>(m.ref.point)] - q).norm() < 0.01) {
-        ok = true;
-        break;
-      }
+    if (bench::all_zero(feats[i])) continue;
+    const bool ok = bench::correct_among_nearest(db, feats[i], object, T_object_world * cloud[i], w);
     ++f.points;
     f.correct += ok ? 1 : 0;
     if (border[i] == 0) {
@@ -88,29 +79,15 @@ Figures measure(const geometry::Cloud& cloud, const std::vector<Eigen::Vector3d>
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string db_path;
-  int step = -1, w = 3000;
-  double sigma = -1.0;  // --sigma: the Eq 3.2 resampling of the sensel heights (default: params')
-  std::vector<std::string> sessions;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--db" && i + 1 < argc)
-      db_path = argv[++i];
-    else if (a == "--step" && i + 1 < argc)
-      step = std::atoi(argv[++i]);
-    else if (a == "--w" && i + 1 < argc)
-      w = std::atoi(argv[++i]);
-    else if (a == "--sigma" && i + 1 < argc)
-      sigma = std::atof(argv[++i]);
-    else if (a.rfind("--", 0) == 0)
-      die("unknown option " + a + " (expected --db DB [--step K] [--w W] SESSION...)");
-    else
-      sessions.push_back(a);
-  }
-  if (db_path.empty() || sessions.empty())
-    die("usage: bench_query_normals --db DB [--step K] [--w W] SESSION...");
-  auto db = database::load_database(db_path);
-  if (!db) die(db.error().message);
+  // --sigma: the Eq 3.2 resampling of the sensel heights (default: params')
+  const bench::BenchArgs args = bench::parse_bench_args(
+      argc, argv, kTool, "bench_query_normals --db DB [--step K] [--w W] [--sigma S] SESSION...",
+      {{"step", -1}, {"w", 3000}, {"sigma", -1}});
+  const int step = args.integer("step"), w = args.integer("w");
+  const double sigma = args.options.at("sigma");
+  const std::vector<std::string>& sessions = args.sessions;
+  auto db = database::load_database(args.db);
+  if (!db) bench::die(kTool, db.error().message);
   const recognition::RecognitionParams params;
   mapping::MappingParams mp;
   mp.voxel_leaf = params.voxel_leaf;
@@ -124,20 +101,17 @@ int main(int argc, char** argv) {
   Figures sum[3];
   std::map<std::string, int> variant_sum;
   for (const std::string& path : sessions) {
-    auto s = session::read_session(path);
-    if (!s) die(s.error().message);
-    if (!s->has_ground_truth) die(path + ": no ground truth");
-    const auto obj = db->find(s->ground_truth.object);
-    if (!obj) die(path + ": object " + s->ground_truth.object + " not in the database");
-    const int last = step < 0 ? static_cast<int>(s->steps.size()) - 1
-                              : std::min(step, static_cast<int>(s->steps.size()) - 1);
+    const bench::TruthSession ts = bench::load_truth_session(path, *db, kTool);
+    const session::Session* s = &ts.session;
+    const int obj = ts.object;
+    const int last = ts.last_step(step);
     const std::vector<mapping::StepMaps> maps = mapping::map_session(*s, mp, last);
     const mapping::StepMaps& m = maps.back();
     const geometry::Cloud& cloud = m.cumulative_cloud;
     if (cloud.size() < 3) continue;
     const geometry::Pose T_world_object = s->ground_truth.T_world_object[static_cast<std::size_t>(last)];
-    const geometry::Pose T_object_world = T_world_object.inverse();
-    const database::DatabaseObject& o = db->objects[*obj];
+    const geometry::Pose T_object_world = ts.T_object_world(last);
+    const database::DatabaseObject& o = db->objects[static_cast<std::size_t>(obj)];
     std::vector<Eigen::Vector3d> truth(cloud.size(), Eigen::Vector3d::Zero());
     for (std::size_t i = 0; i < cloud.size(); ++i) {
       const geometry::Neighbour n = o.fine_tree.nearest(T_object_world * cloud[i]);
@@ -157,19 +131,18 @@ int main(int argc, char** argv) {
       const std::vector<std::pair<const char*, std::vector<Eigen::Vector3d>>> variants = {
           {"pca-oriented", orient(pca)}, {"pca15-oriented", orient(recognition::input_normals(cloud, wide))}};
       for (const auto& [name, normals] : variants) {
-        const Figures v = measure(cloud, normals, truth, m.cumulative_boundary, *db, static_cast<int>(*obj),
-                                  T_object_world, params, w);
+        const Figures v =
+            measure(cloud, normals, truth, m.cumulative_boundary, *db, obj, T_object_world, params, w);
         std::printf("    %-15s %5.1f deg %4.0f%% same side, %4d correct\n", name, v.median_deg,
                     100 * v.same_side, v.correct);
         variant_sum[name] += v.correct;
       }
     }
-    const Figures a = measure(cloud, pca, truth, m.cumulative_boundary, *db, static_cast<int>(*obj),
+    const Figures a = measure(cloud, pca, truth, m.cumulative_boundary, *db, obj, T_object_world, params, w);
+    const Figures b = measure(cloud, m.cumulative_normals, truth, m.cumulative_boundary, *db, obj,
                               T_object_world, params, w);
-    const Figures b = measure(cloud, m.cumulative_normals, truth, m.cumulative_boundary, *db,
-                              static_cast<int>(*obj), T_object_world, params, w);
-    const Figures c = measure(cloud, truth, truth, m.cumulative_boundary, *db, static_cast<int>(*obj),
-                              T_object_world, params, w);
+    const Figures c =
+        measure(cloud, truth, truth, m.cumulative_boundary, *db, obj, T_object_world, params, w);
     int interior = 0;
     for (std::uint8_t v : m.cumulative_boundary) interior += v == 0 ? 1 : 0;
     std::printf(

@@ -29,6 +29,23 @@ std::vector<Fpfh> image_features(const geometry::Cloud& points, const std::vecto
   return compute_fpfh(points, normals, feature_radius);  // the image's own points only (§9.1.2)
 }
 
+std::vector<Eigen::Vector3d> image_normals(const geometry::Cloud& points,
+                                           const std::vector<Eigen::Vector3d>& pad_normals,
+                                           double normal_radius) {
+  if (pad_normals.size() != points.size())
+    throw std::invalid_argument("image_normals: " + std::to_string(pad_normals.size()) + " pad normals for " +
+                                std::to_string(points.size()) + " points");
+  if (normal_radius <= 0.0) return pad_normals;
+  std::vector<Eigen::Vector3d> n = estimate_normals(points, normal_radius);
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!(n[i].squaredNorm() > 0.0))
+      n[i] = pad_normals[i];
+    else if (n[i].dot(pad_normals[i]) < 0.0)
+      n[i] = -n[i];
+  }
+  return n;
+}
+
 void TactileFeatureFusion::resize(std::size_t points) {
   if (points <= features_.size()) return;
   Fpfh zero;

@@ -33,6 +33,13 @@ void running_mean_update(Fpfh& f, int counter, const Fpfh& observed);
                                                const std::vector<Eigen::Vector3d>& normals,
                                                double feature_radius);
 
+// The normals an image's features use: the pad normals as given (normal_radius <= 0), or PCA over the
+// image's own points within normal_radius, each flipped to the side of its pad normal (the pad normal
+// where a point has fewer than 3 neighbours). The variant bench_feature_rank compares.
+[[nodiscard]] std::vector<Eigen::Vector3d> image_normals(const geometry::Cloud& points,
+                                                         const std::vector<Eigen::Vector3d>& pad_normals,
+                                                         double normal_radius);
+
 class TactileFeatureFusion {
  public:
   // Grows to `points` cumulative points (new ones: all-zero feature, counter 0); never shrinks.

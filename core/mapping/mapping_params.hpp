@@ -18,6 +18,9 @@ struct MappingParams {
   // (features/tactile_feature_fusion.hpp); off: StepMaps carries no features.
   bool tactile_image_features = false;
   double feature_radius = 0.010;  // FPFH support radius of the Tactile-Image features (m)
+  // 0: every sensel of an image has the pad normal (§9.1 as implemented); > 0: PCA over the image's
+  // own points within this radius, oriented by the pad normal (a variant bench_feature_rank measures).
+  double tactile_image_normal_radius = 0.0;
 };
 
 }  // namespace haptoscope::mapping

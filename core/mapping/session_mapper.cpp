@@ -18,7 +18,8 @@ double ms_since(Clock::time_point t0) {
 // §9.1.2: the FPFH of every Tactile Image of the step from its own points (the pad normal), fused into
 // the cumulative points they went into by Eq 9.1. Returns the features per sample (zero on the border).
 std::vector<features::Fpfh> fuse_image_features(const ContactSamples& samples,
-                                                const std::vector<int>& point_index, double feature_radius,
+                                                const std::vector<int>& point_index,
+                                                const MappingParams& params,
                                                 features::TactileFeatureFusion& fusion) {
   features::Fpfh zero;
   zero.fill(0.0f);
@@ -31,8 +32,9 @@ std::vector<features::Fpfh> fuse_image_features(const ContactSamples& samples,
       return V(v.begin() + static_cast<std::ptrdiff_t>(begin), v.begin() + static_cast<std::ptrdiff_t>(end));
     };
     const geometry::Cloud points = range(samples.points);
-    const std::vector<features::Fpfh> f =
-        features::image_features(points, range(samples.normals), feature_radius);
+    const std::vector<Eigen::Vector3d> normals =
+        features::image_normals(points, range(samples.normals), params.tactile_image_normal_radius);
+    const std::vector<features::Fpfh> f = features::image_features(points, normals, params.feature_radius);
     const std::vector<std::uint8_t> border = range(samples.image_border);
     fusion.add_image(range(point_index), f, border);  // Eq 9.1
     for (std::size_t k = 0; k < f.size(); ++k)
@@ -62,8 +64,7 @@ StepMaps SessionMapper::add(const session::Step& step) {
     out.new_voxels = contacts_.add(samples.points, step.index, samples.normals, samples.border, &point_index);
     if (params_.tactile_image_features) {
       tactile_features_.resize(contacts_.size());
-      out.step_features =
-          fuse_image_features(samples, point_index, params_.feature_radius, tactile_features_);
+      out.step_features = fuse_image_features(samples, point_index, params_, tactile_features_);
     }
   }
   out.fusion_ms = ms_since(t0);
