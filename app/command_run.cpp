@@ -9,6 +9,7 @@
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
 #include "app/recognition_args.hpp"
+#include "app/run_output.hpp"
 #include "core/annotation/annotated_session.hpp"
 #include "core/annotation/annotation_store.hpp"
 #include "core/database/database.hpp"
@@ -27,14 +28,9 @@ const std::vector<FlagSpec> kRunFlags = [] {
       {"db", true, "DB: the object database (required)"},
   };
   for (const FlagSpec& f : recognition_flag_specs()) flags.push_back(f);
-  flags.insert(
-      flags.end(),
-      {
-          {"top", true, "K: hypotheses listed per step (text: under each step line; JSON: default all)"},
-          {"seed", true, "S: random seed (default: the session's seed)"},
-          {"json", false, "print one JSON object instead of text"},
-          {"help", false, "this text"},
-      });
+  for (const FlagSpec& f :
+       run_output_flag_specs("K: hypotheses listed per step (text: under each step line; JSON: default all)"))
+    flags.push_back(f);
   return flags;
 }();
 
@@ -64,26 +60,12 @@ Result<RunArgs> run_args_from(const ParsedArgs& a) {
   if (!recognition) return recognition.error();
   r.method = recognition->method;
   r.params = recognition->params;
-  if (auto t = a.get("top")) {
-    auto v = parse_integer(*t, "top");
-    if (!v) return v.error();
-    if (*v < 1 || *v > 100000) return Error{"--top: expected 1..100000, got " + *t};
-    r.top = static_cast<int>(*v);
-  }
-  if (auto s = a.get("seed")) {
-    auto v = parse_integer(*s, "seed");
-    if (!v) return v.error();
-    if (*v < 0) return Error{"--seed: expected a non-negative integer, got " + *s};
-    r.seed = static_cast<std::uint64_t>(*v);
-  }
-  r.json = a.has("json");
+  auto output = run_output_args_from(a);
+  if (!output) return output.error();
+  r.top = output->top;
+  r.seed = output->seed;
+  r.json = output->json;
   return r;
-}
-
-nlohmann::ordered_json matrix_json(const geometry::Pose& T) {
-  nlohmann::ordered_json m = nlohmann::ordered_json::array();
-  for (double v : geometry::to_row_major(T)) m.push_back(v);
-  return m;
 }
 
 void print_step_line(const engine::StepResult& r, bool has_gt, int top) {

@@ -10,6 +10,7 @@
 
 #include "app/cli_args.hpp"
 #include "app/recognition_args.hpp"
+#include "app/run_output.hpp"
 #include "core/annotation/annotated_session.hpp"
 #include "core/annotation/annotation_store.hpp"
 #include "core/database/database.hpp"
@@ -24,13 +25,8 @@ namespace {
 const std::vector<FlagSpec> kPartsFlags = [] {
   std::vector<FlagSpec> flags = {{"db", true, "DB: the object database, built with --parts (required)"}};
   for (const FlagSpec& f : recognition_flag_specs()) flags.push_back(f);
-  flags.insert(flags.end(),
-               {
-                   {"top", true, "K: object hypotheses listed per step (default: JSON all, text 0)"},
-                   {"seed", true, "S: random seed (default: the session's seed)"},
-                   {"json", false, "print one JSON object instead of text"},
-                   {"help", false, "this text"},
-               });
+  for (const FlagSpec& f : run_output_flag_specs("K: object hypotheses listed per step (default: JSON all, text 0)"))
+    flags.push_back(f);
   return flags;
 }();
 
@@ -38,12 +34,6 @@ constexpr const char* kSynopsis =
     "haptoscope run SESSION --db DB --method parts [--params FILE.json] [--set name=value]... "
     "[--no-free-space] [--top K] [--seed S] [--json]\n"
     "  --params / --set set the region filters' BRICPSF parameters (defaults: docs/parts.md)";
-
-nlohmann::ordered_json matrix_json(const geometry::Pose& T) {
-  nlohmann::ordered_json m = nlohmann::ordered_json::array();
-  for (double v : geometry::to_row_major(T)) m.push_back(v);
-  return m;
-}
 
 std::string request_text(const std::optional<exploration::ExplorationRequest>& r) {
   return r ? exploration::format_request(*r).substr(8) : "-";  // without "request="
@@ -85,21 +75,11 @@ int run_run_parts(const std::vector<std::string>& args) {
             return fail("--set: " + s.error().message);
     }
   }
-  int top = -1;
-  if (auto t = parsed->get("top")) {
-    auto v = parse_integer(*t, "top");
-    if (!v) return fail(v.error().message);
-    if (*v < 1 || *v > 100000) return fail("--top: expected 1..100000, got " + *t);
-    top = static_cast<int>(*v);
-  }
-  std::optional<std::uint64_t> seed;
-  if (auto s = parsed->get("seed")) {
-    auto v = parse_integer(*s, "seed");
-    if (!v) return fail(v.error().message);
-    if (*v < 0) return fail("--seed: expected a non-negative integer, got " + *s);
-    seed = static_cast<std::uint64_t>(*v);
-  }
-  const bool json = parsed->has("json");
+  auto output = run_output_args_from(*parsed);
+  if (!output) return fail(output.error().message);
+  const int top = output->top;
+  const std::optional<std::uint64_t> seed = output->seed;
+  const bool json = output->json;
   const std::string& session_path = parsed->positional[0];
 
   auto recorded = session::read_session(session_path);
