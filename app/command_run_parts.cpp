@@ -25,7 +25,8 @@ namespace {
 const std::vector<FlagSpec> kPartsFlags = [] {
   std::vector<FlagSpec> flags = {{"db", true, "DB: the object database, built with --parts (required)"}};
   for (const FlagSpec& f : recognition_flag_specs()) flags.push_back(f);
-  for (const FlagSpec& f : run_output_flag_specs("K: object hypotheses listed per step (default: JSON all, text 0)"))
+  for (const FlagSpec& f :
+       run_output_flag_specs("K: object hypotheses listed per step (default: JSON all, text 0)"))
     flags.push_back(f);
   return flags;
 }();
