@@ -27,7 +27,8 @@ const ImU32 kColourB = IM_COL32(60, 170, 255, 255);  // B: blue
 
 struct AbState {
   std::unique_ptr<ViewerModel> b;
-  std::string started_for;  // session|database|method|params hash of the running B
+  std::string started_for;    // session|database|method|params hash of the running B
+  std::uint64_t a_truth = 0;  // A's ground_truth_revision B's annotations were last read at
   std::optional<recognition::Method> b_method;
   std::optional<recognition::RecognitionParams> b_params;  // nullopt: A's parameters
   bool requested = false;  // the user pressed Start (GUI); headless starts alone
@@ -167,7 +168,7 @@ void draw_step_diff(PanelContext& ctx, const ViewerModel& b, int k) {
     ImGui::TextDisabled("step %d: waiting for %s", ctx.model.step(), !sa ? "A" : "B");
     return;
   }
-  const AbStepDiff d = diff_step(*sa, *sb, k);
+  const AbStepDiff d = diff_step(*sa, *sb, k, ctx.model.metrics(sa->step), b.metrics(sa->step));
   if (d.pose_error_delta_mm)
     ImGui::Text("step %d: top-1 pose error A %.1f mm, B %.1f mm, delta B-A %+.1f mm", sa->step,
                 d.pose_error_a_mm, d.pose_error_b_mm, *d.pose_error_delta_mm);
@@ -216,6 +217,10 @@ void draw_ab_compare_panel(PanelContext& ctx) {
     if (ctx.ui.headless) s.b->wait_for_run();  // a figure shows finished runs (never in the GUI)
     s.b->poll();
     if (s.b->step() != ctx.model.step()) s.b->set_step(ctx.model.step());  // lockstep
+    if (s.a_truth != ctx.model.ground_truth_revision()) {  // B measures against A's edited ground truth
+      s.a_truth = ctx.model.ground_truth_revision();
+      (void)s.b->reload_annotations();
+    }
   }
   ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(kColourA), "A: %s, params %s, %d/%d steps",
                      recognition::to_string(ctx.model.method()),

@@ -18,8 +18,9 @@ AbSeries ab_series(const ViewerModel& model, AbCurve curve) {
   s.values.assign(static_cast<std::size_t>(model.steps()), kNaN);
   for (int step = 0; step < model.steps(); ++step) {
     const auto snap = model.snapshot(step);
-    if (!snap || !snap->metrics) continue;
-    const auto& m = *snap->metrics;
+    const auto metrics = snap ? model.metrics(step) : std::nullopt;  // against the annotated ground truth
+    if (!metrics) continue;
+    const auto& m = *metrics;
     if (curve == AbCurve::pose_error)
       s.values[static_cast<std::size_t>(step)] = m.pose_error_m * 1000.0;
     else if (m.true_rank >= 0)
@@ -28,7 +29,9 @@ AbSeries ab_series(const ViewerModel& model, AbCurve curve) {
   return s;
 }
 
-AbStepDiff diff_step(const engine::StepResult& a, const engine::StepResult& b, int k) {
+AbStepDiff diff_step(const engine::StepResult& a, const engine::StepResult& b, int k,
+                     const std::optional<engine::GroundTruthMetrics>& metrics_a,
+                     const std::optional<engine::GroundTruthMetrics>& metrics_b) {
   AbStepDiff d;
   const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(std::max(0, k)),
                                               std::max(a.hypotheses.size(), b.hypotheses.size()));
@@ -51,9 +54,9 @@ AbStepDiff diff_step(const engine::StepResult& a, const engine::StepResult& b, i
     }
     d.rows.push_back(std::move(row));
   }
-  if (a.metrics && b.metrics) {
-    d.pose_error_a_mm = a.metrics->pose_error_m * 1000.0;
-    d.pose_error_b_mm = b.metrics->pose_error_m * 1000.0;
+  if (metrics_a && metrics_b) {
+    d.pose_error_a_mm = metrics_a->pose_error_m * 1000.0;
+    d.pose_error_b_mm = metrics_b->pose_error_m * 1000.0;
     d.pose_error_delta_mm = d.pose_error_b_mm - d.pose_error_a_mm;
   }
   return d;

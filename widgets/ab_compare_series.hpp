@@ -34,6 +34,9 @@ struct AbStepDiff {
   std::optional<double> pose_error_delta_mm;  // B - A; nullopt without ground truth metrics
 };
 
-[[nodiscard]] AbStepDiff diff_step(const engine::StepResult& a, const engine::StepResult& b, int k);
+// `metrics_a`/`metrics_b`: the steps' metrics (ViewerModel::metrics, against the annotated ground truth).
+[[nodiscard]] AbStepDiff diff_step(const engine::StepResult& a, const engine::StepResult& b, int k,
+                                   const std::optional<engine::GroundTruthMetrics>& metrics_a,
+                                   const std::optional<engine::GroundTruthMetrics>& metrics_b);
 
 }  // namespace haptoscope::widgets

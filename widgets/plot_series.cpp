@@ -15,9 +15,9 @@ PlotSeries plot_series(const ViewerModel& model) {
     if (!snap) break;
     s.step.push_back(k);
     s.top1_weight.push_back(snap->hypotheses.empty() ? 0.0 : snap->hypotheses.front().hypothesis.weight());
-    if (snap->metrics) {
-      s.true_rank.push_back(snap->metrics->true_rank >= 0 ? snap->metrics->true_rank + 1.0 : nan);
-      s.pose_error_mm.push_back(1000.0 * snap->metrics->pose_error_m);
+    if (const auto m = model.metrics(k)) {  // against the annotated ground truth
+      s.true_rank.push_back(m->true_rank >= 0 ? m->true_rank + 1.0 : nan);
+      s.pose_error_mm.push_back(1000.0 * m->pose_error_m);
     } else {
       s.true_rank.push_back(nan);
       s.pose_error_mm.push_back(nan);

@@ -95,7 +95,7 @@ void draw_plots_panel(PanelContext& ctx) {
   for (double r : s.true_rank)
     if (std::isfinite(r)) max_rank = std::max(max_rank, r);
   for (double w : s.top1_weight) max_weight = std::max(max_weight, w);
-  const bool has_truth = ctx.model.session()->has_ground_truth;
+  const bool has_truth = ctx.model.ground_truth() != nullptr;  // annotated or recorded
   const int charts = has_truth ? 3 : 1;
   const float line = ImGui::GetTextLineHeightWithSpacing();
   const float height =

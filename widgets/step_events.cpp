@@ -13,8 +13,8 @@ std::vector<StepEventMark> step_events(const ViewerModel& model) {
     const std::string top1 = snap->object_names.empty() ? std::string("(none)") : snap->object_names.front();
     if (k > 0 && top1 != previous_top1)
       marks.push_back({k, StepEvent::top1_changed, "top-1: " + previous_top1 + " -> " + top1});
-    if (snap->metrics) {
-      const bool correct = snap->metrics->correct;
+    if (const auto m = model.metrics(k)) {  // against the annotated ground truth
+      const bool correct = m->correct;
       if (correct && (k == 0 || !previous_correct))
         marks.push_back({k, StepEvent::truth_entered_top1, "ground truth enters top-1"});
       if (!correct && k > 0 && previous_correct)

@@ -15,11 +15,16 @@ constexpr std::size_t kMaxLines = 2000;
 
 ViewerLog::ViewerLog() : start_(now_seconds()) {}
 
+void ViewerLog::print(const LogLine& line) {
+  if (line.level != LogLevel::info)
+    std::fprintf(stderr, "haptoscope: %s%s\n",
+                 line.level == LogLevel::error ? "" : "warning: ", line.text.c_str());
+}
+
 void ViewerLog::add(LogLevel level, std::string text) {
-  if (level != LogLevel::info)
-    std::fprintf(stderr, "haptoscope: %s%s\n", level == LogLevel::error ? "" : "warning: ", text.c_str());
   if (lines_.size() >= kMaxLines) lines_.erase(lines_.begin(), lines_.begin() + kMaxLines / 4);
   lines_.push_back({now_seconds() - start_, level, std::move(text)});
+  if (echo_) print(lines_.back());
 }
 
 const LogLine* ViewerLog::last_error() const {

@@ -18,6 +18,10 @@ class ViewerLog {
  public:
   ViewerLog();
   void add(LogLevel level, std::string text);  // also printed to stderr for warnings and errors
+  // Whether add() prints warnings and errors (default on). The headless renderer turns it off while a
+  // document opens: it prints the returned failure itself, once.
+  void set_echo(bool echo) { echo_ = echo; }
+  static void print(const LogLine& line);  // to stderr, as add() echoes it
   void info(std::string text) { add(LogLevel::info, std::move(text)); }
   void warning(std::string text) { add(LogLevel::warning, std::move(text)); }
   void error(std::string text) { add(LogLevel::error, std::move(text)); }
@@ -26,6 +30,7 @@ class ViewerLog {
 
  private:
   double start_ = 0.0;
+  bool echo_ = true;
   std::vector<LogLine> lines_;
 };
 

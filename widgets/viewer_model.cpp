@@ -35,6 +35,7 @@ Status ViewerModel::open_session(const std::string& path) {
   } else {
     log_.error("annotations not available: " + store.error().message);
   }
+  refresh_ground_truth();
   if (!method_explicit_) method_ = engine::default_method(session_->metadata);
   step_ = 0;
   selected_id_ = -1;
@@ -114,7 +115,8 @@ void ViewerModel::set_params(const recognition::RecognitionParams& params) {
 void ViewerModel::set_method(recognition::Method method) {
   // The region filters have their own defaults (docs/parts.md): switch between the two default sets.
   const std::string hash = recognition::params_hash(params_);
-  const bool to_parts = method == recognition::Method::parts, from_parts = method_ == recognition::Method::parts;
+  const bool to_parts = method == recognition::Method::parts,
+             from_parts = method_ == recognition::Method::parts;
   if (to_parts && !from_parts && hash == recognition::params_hash(recognition::RecognitionParams{}))
     params_ = parts::PartsParams{}.filter;
   else if (from_parts && !to_parts && hash == recognition::params_hash(parts::PartsParams{}.filter))
@@ -178,6 +180,7 @@ Status ViewerModel::edit_annotations(annotation::Edit edit) {
     log_.error("annotation not saved: " + s.error().message);
   else
     log_.info("annotated: " + what);
+  refresh_ground_truth();
   return s;
 }
 
@@ -189,6 +192,7 @@ Status ViewerModel::undo_annotation() {
     log_.error("undo: " + s.error().message);
   else
     log_.info("undone: " + what);
+  refresh_ground_truth();
   return s;
 }
 
@@ -200,12 +204,60 @@ Status ViewerModel::redo_annotation() {
     log_.error("redo: " + s.error().message);
   else
     log_.info("redone: " + what);
+  refresh_ground_truth();
   return s;
 }
 
 annotation::Staleness ViewerModel::results_staleness() const {
   if (!session_ || !annotations_ || summary_.state == engine::RunState::idle) return {};
-  return annotation::staleness(*session_, run_annotations_, annotations_->annotations());
+  annotation::Staleness s = annotation::staleness(*session_, run_annotations_, annotations_->annotations());
+  s.ground_truth_steps.clear();  // metrics() follows ground-truth edits without a re-run
+  s.ground_truth_object = false;
+  return s;
+}
+
+Status ViewerModel::reload_annotations() {
+  if (!annotations_) return Error{"reload: no session open"};
+  Status s = annotations_->reload();
+  if (!s) log_.error("annotations not reloaded: " + s.error().message);
+  refresh_ground_truth();
+  return s;
+}
+
+void ViewerModel::refresh_ground_truth() {
+  ++ground_truth_revision_;
+  if (!session_) {
+    ground_truth_.reset();
+    return;
+  }
+  ground_truth_ = annotations_ ? annotation::effective_ground_truth(*session_, annotations_->annotations())
+                  : session_->has_ground_truth ? std::optional(session_->ground_truth)
+                                               : std::nullopt;
+}
+
+std::optional<engine::GroundTruthMetrics> ViewerModel::metrics(int step) const {
+  const auto snap = snapshot(step);
+  if (!snap || !ground_truth_ || step < 0) return std::nullopt;
+  const auto k = static_cast<std::size_t>(step);
+  if (k >= ground_truth_->T_world_object.size()) return std::nullopt;
+  const session::GroundTruth& ran = run_session_.ground_truth;  // what the engine measured against
+  if (snap->metrics && run_session_.has_ground_truth && ran.object == ground_truth_->object &&
+      k < ran.T_world_object.size() &&
+      ran.T_world_object[k].matrix() == ground_truth_->T_world_object[k].matrix())
+    return snap->metrics;
+  if (!database_) return std::nullopt;
+  if (metrics_cache_.size() <= k) metrics_cache_.resize(k + 1);
+  CachedMetrics& c = metrics_cache_[k];
+  if (c.snapshot == snap && c.revision == ground_truth_revision_) return c.metrics;
+  const auto truth = database_->find(ground_truth_->object);
+  const geometry::Cloud none;
+  c.snapshot = snap;
+  c.revision = ground_truth_revision_;
+  c.metrics = engine::step_metrics(snap->hypotheses, truth ? static_cast<int>(*truth) : -1,
+                                   truth ? database_->objects[*truth].model.fine_points : none,
+                                   ground_truth_->T_world_object[k],
+                                   truth ? &database_->objects[*truth].fine_tree : nullptr);
+  return c.metrics;
 }
 
 bool ViewerModel::wait_for_step(int step) {

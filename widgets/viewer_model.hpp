@@ -77,15 +77,32 @@ class ViewerModel {
   // Annotations (issue 7, docs/annotations.md "In the viewer"): the session's annotation layer, opened with
   // the session; read-only (annotations()->read_only_reason()) when another editor has it. Every edit, undo
   // and redo is one transaction in the session file. The engine runs on the annotated session (invalid steps
-  // skipped, masked sensels ignored, edited ground truth in the metrics); after an edit, results_stale() says
-  // the shown results no longer match until restart_engine().
+  // skipped, masked sensels ignored); after an edit of validity or masks, results_stale() says the shown
+  // results no longer match until restart_engine(). Ground truth: ground_truth() and metrics() below.
   [[nodiscard]] const annotation::AnnotationStore* annotations() const { return annotations_.get(); }
   Status edit_annotations(annotation::Edit edit);
   Status undo_annotation();
   Status redo_annotation();
   [[nodiscard]] bool results_stale() const { return results_staleness().any(); }
-  // What the shown run no longer matches (steps whose validity changed, masks, ground truth).
+  // What the shown run no longer matches: steps whose validity changed, masks (ground-truth edits
+  // never make it stale: metrics() and everything drawn from ground_truth() follow them at once).
   [[nodiscard]] annotation::Staleness results_staleness() const;
+  // Re-reads the annotations from the file (a read-only model following another editor, e.g. A/B's B).
+  Status reload_annotations();
+
+  // The ground truth the viewer shows and measures against: the annotated object and poses over the
+  // recorded ones (annotation::effective_ground_truth), current after every edit, undo and redo
+  // (without re-running); nullptr when the session has none.
+  [[nodiscard]] const session::GroundTruth* ground_truth() const {
+    return ground_truth_ ? &*ground_truth_ : nullptr;
+  }
+  // Changes whenever ground_truth() may have changed (a key for caches of what is drawn from it).
+  [[nodiscard]] std::uint64_t ground_truth_revision() const { return ground_truth_revision_; }
+  // The metrics (rank of the true object, pose errors; METHOD.md §11) of step `step`'s snapshot
+  // against ground_truth(): the engine's own when the run measured against the same truth at that
+  // step, else recomputed here (cached per snapshot and revision). nullopt while the step is not
+  // published or without ground truth.
+  [[nodiscard]] std::optional<engine::GroundTruthMetrics> metrics(int step) const;
 
   // Blocks until step `step` is published or the run ends (headless rendering only, never in the GUI).
   bool wait_for_step(int step);
@@ -98,8 +115,16 @@ class ViewerModel {
   std::unique_ptr<annotation::AnnotationStore> annotations_;
   session::Session run_session_;             // the annotated session the engine runs on (outlives the run)
   annotation::Annotations run_annotations_;  // what the running results honour
+  std::optional<session::GroundTruth> ground_truth_;  // effective: annotations over the recording
+  std::uint64_t ground_truth_revision_ = 0;
+  struct CachedMetrics {
+    std::shared_ptr<const engine::StepResult> snapshot;
+    std::uint64_t revision = 0;
+    std::optional<engine::GroundTruthMetrics> metrics;
+  };
+  mutable std::vector<CachedMetrics> metrics_cache_;                    // per step
   std::unique_ptr<PartsRun> parts_run_ = std::make_unique<PartsRun>();  // the engine's parts recogniser
-  engine::Engine engine_;                    // declared after the documents: destroyed (joined) first
+  engine::Engine engine_;  // declared after the documents: destroyed (joined) first
   recognition::Method method_ = recognition::Method::bricpsf;
   bool method_explicit_ = false;
   recognition::RecognitionParams params_;
@@ -110,6 +135,7 @@ class ViewerModel {
   engine::RunSummary summary_;
   engine::RunState last_state_ = engine::RunState::idle;
   ViewerLog log_;
+  void refresh_ground_truth();  // after the session or its annotations changed
 };
 
 }  // namespace haptoscope::widgets
