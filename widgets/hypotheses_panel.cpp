@@ -27,16 +27,15 @@ struct HypothesesPanelState {
 };
 
 // Pose error (METHOD.md §11, unbounded) of a hypothesis of the true object; < 0 when not applicable.
+// Against the viewer's ground truth (annotated over recorded: an edit shows at once).
 double pose_error_mm(const ViewerModel& model, const recognition::Hypothesis& h, int step) {
-  const session::Session* s = model.session();
+  const session::GroundTruth* gt = model.ground_truth();
   const database::Database* db = model.database();
-  if (!s || !db || !s->has_ground_truth || step >= static_cast<int>(s->ground_truth.T_world_object.size()))
-    return -1;
-  const auto truth = db->find(s->ground_truth.object);
+  if (!gt || !db || step < 0 || step >= static_cast<int>(gt->T_world_object.size())) return -1;
+  const auto truth = db->find(gt->object);
   if (!truth || static_cast<int>(*truth) != h.object) return -1;
   return 1000.0 * engine::pose_error(db->objects[*truth].model.fine_points,
-                                     s->ground_truth.T_world_object[static_cast<std::size_t>(step)],
-                                     h.T_world_object);
+                                     gt->T_world_object[static_cast<std::size_t>(step)], h.T_world_object);
 }
 
 // The weights' natural logs. Weights near 1 (wt_cont) or tiny (wt_free underflows) all print as "1" or
@@ -76,10 +75,11 @@ void draw_hypotheses_panel(PanelContext& ctx) {
   ImGui::SameLine();
   ImGui::TextDisabled("%zu hypotheses at step %d%s", snap->hypotheses.size(), snap->step,
                       snap->from_cache ? " (cached)" : "");
-  if (snap->metrics) {
+  const auto metrics = ctx.model.metrics(snap->step);
+  if (metrics) {
     ImGui::SameLine();
-    if (snap->metrics->true_rank >= 0)
-      ImGui::Text("  true object rank %d", snap->metrics->true_rank + 1);
+    if (metrics->true_rank >= 0)
+      ImGui::Text("  true object rank %d", metrics->true_rank + 1);
     else
       ImGui::Text("  true object not in the list");
   }
@@ -105,7 +105,7 @@ void draw_hypotheses_panel(PanelContext& ctx) {
         h, std::string(h) == "ln weight over steps" ? ImGuiTableColumnFlags_WidthStretch : 0);
   ImGui::TableHeadersRow();
   const std::size_t rows = std::min<std::size_t>(snap->hypotheses.size(), static_cast<std::size_t>(state.k));
-  const std::int64_t truth_rank = snap->metrics ? snap->metrics->true_rank : -1;
+  const std::int64_t truth_rank = metrics ? metrics->true_rank : -1;
   for (std::size_t i = 0; i < rows; ++i) {
     const auto& tracked = snap->hypotheses[i];
     const auto& h = tracked.hypothesis;

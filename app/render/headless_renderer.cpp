@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 
@@ -47,6 +48,21 @@ struct HeadlessGui {  // ImGui context and renderer for the lifetime of one rend
   bool renderer = false;
 };
 
+// Opens the session or database with the log's echo off: a failure is returned (the caller prints it,
+// once: the log would have printed it too); the warnings and errors of a success (e.g. annotations
+// read-only) are printed as the log prints them.
+Status open_document(widgets::ViewerModel& model, bool session, const std::string& path) {
+  const std::size_t from = model.log().lines().size();
+  model.log().set_echo(false);
+  Status s = session ? model.open_session(path) : model.open_database(path);
+  model.log().set_echo(true);
+  if (!s) return Error{"render: " + s.error().message};
+  const auto& lines = model.log().lines();
+  for (std::size_t i = std::min(from, lines.size()); i < lines.size(); ++i)
+    widgets::ViewerLog::print(lines[i]);
+  return s;
+}
+
 }  // namespace
 
 Result<RenderOutcome> render_recipe(RenderRequest request) {
@@ -73,12 +89,12 @@ Result<RenderOutcome> render_recipe(RenderRequest request) {
 
   auto model = std::make_unique<widgets::ViewerModel>();
   model->configure(request.session_method ? std::nullopt : std::optional(recipe.method), recipe.params);
-  if (Status s = model->open_database(recipe.database_path); !s) return s.error();
+  if (Status s = open_document(*model, false, recipe.database_path); !s) return s.error();
   if (check_hashes && !recipe.database_hash.empty() &&
       recipe.database_hash != model->database()->info.content_hash)
     return Error{recipe.database_path + ": the database changed since the figure was made (content hash " +
                  model->database()->info.content_hash + ", recipe has " + recipe.database_hash + ")"};
-  if (Status s = model->open_session(recipe.session_path); !s) return s.error();
+  if (Status s = open_document(*model, true, recipe.session_path); !s) return s.error();
   const std::string session_hash = widgets::session_content_hash(*model->session());
   if (check_hashes && !recipe.session_hash.empty() && recipe.session_hash != session_hash)
     return Error{recipe.session_path + ": the session's measurements changed since the figure was made"};
