@@ -25,6 +25,8 @@ struct PartsStepInput {
   const mapping::CumulativeEdges* edges = nullptr;    // the cumulative edges after this step (world)
   const geometry::Cloud* cumulative_cloud = nullptr;  // PC_cum,t
   const geometry::Cloud* free_cloud = nullptr;        // PC_free,t (may be null / empty)
+  // Per point of cumulative_cloud: Tactile-Image features (§9.1, mapping::StepMaps), or null.
+  const std::vector<features::Fpfh>* cumulative_features = nullptr;
 };
 
 struct RegionReport {

@@ -20,6 +20,9 @@ std::vector<TrackedHypothesis> RegionFilter::ransac(const RegionInput& input, st
   const geometry::Cloud no_free;
   const geometry::Cloud& free = input.free_cloud != nullptr ? *input.free_cloud : no_free;
   recognition::BatchRansacInput ri{*input.points, free};
+  if (params_.tactile_image_features && input.features != nullptr &&
+      input.features->size() == input.points->size())
+    ri.features = input.features;  // §9.1
   ri.ops = &recognition::field_ops();
   ri.keep = params_.num_hypotheses;
   rd::RansacRun run =

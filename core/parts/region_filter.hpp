@@ -20,6 +20,9 @@ struct RegionInput {
   int step = 0;
   const geometry::Cloud* points = nullptr;      // the region's segmented cloud (world)
   const geometry::Cloud* free_cloud = nullptr;  // PC_free,t (world; may be empty)
+  // Per point of `points`: Tactile-Image features (§9.1), used when params.tactile_image_features;
+  // nullptr or another size: the FPFH of the region cloud.
+  const std::vector<features::Fpfh>* features = nullptr;
 };
 
 // A Deleted region's state handed to the Merged region that absorbed it.

@@ -23,25 +23,39 @@ const char* to_string(RegionStatus status) {
   return "?";
 }
 
+std::vector<int> segment_region_indices(const geometry::Cloud& edge_points, const geometry::Cloud& cloud,
+                                        double distance) {
+  std::vector<int> out;
+  if (edge_points.empty()) return out;
+  const geometry::KdTree tree(edge_points);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (tree.nearest(cloud[i]).distance <= distance) out.push_back(static_cast<int>(i));
+  return out;
+}
+
 geometry::Cloud segment_region(const geometry::Cloud& edge_points, const geometry::Cloud& cloud,
                                double distance) {
   geometry::Cloud out;
-  if (edge_points.empty()) return out;
-  const geometry::KdTree tree(edge_points);
-  for (const auto& p : cloud)
-    if (tree.nearest(p).distance <= distance) out.push_back(p);
+  for (int i : segment_region_indices(edge_points, cloud, distance))
+    out.push_back(cloud[static_cast<std::size_t>(i)]);
   return out;
 }
 
 std::vector<Region> RegionTracker::update(const mapping::CumulativeEdges& edges,
-                                          const geometry::Cloud& cumulative_cloud) {
+                                          const geometry::Cloud& cumulative_cloud,
+                                          const std::vector<features::Fpfh>* cumulative_features) {
+  const bool with_features =
+      cumulative_features != nullptr && cumulative_features->size() == cumulative_cloud.size();
   std::vector<Region> alive;
   for (const mapping::CumulativeEdge& e : edges.edges()) {
     if (static_cast<int>(e.points.size()) < params_.min_edge_points) continue;
     Region r;
     r.id = e.id;
     r.edge_points = e.points;
-    r.points = segment_region(e.points, cumulative_cloud, params_.region_distance);
+    for (int i : segment_region_indices(e.points, cumulative_cloud, params_.region_distance)) {
+      r.points.push_back(cumulative_cloud[static_cast<std::size_t>(i)]);
+      if (with_features) r.features.push_back((*cumulative_features)[static_cast<std::size_t>(i)]);
+    }
     if (static_cast<int>(r.points.size()) < params_.min_region_points) continue;
     alive.push_back(std::move(r));
   }

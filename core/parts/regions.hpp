@@ -8,6 +8,7 @@
 
 #include <vector>
 
+#include "core/features/fpfh.hpp"
 #include "core/geometry/pose.hpp"
 #include "core/mapping/cumulative_edges.hpp"
 #include "core/parts/part_params.hpp"
@@ -25,11 +26,16 @@ struct Region {
   int previous_points = 0;       // point count at the previous update (0 when New)
   std::vector<int> merged_from;  // Merged: the Deleted region ids it absorbed
   int merged_into = -1;          // Deleted: the region id it went into
+  // Per point of `points`: its PC_cum feature, when update() was given them.
+  std::vector<features::Fpfh> features;
 };
 
 // The points of `cloud` within `distance` of a point of `edge_points`.
 [[nodiscard]] geometry::Cloud segment_region(const geometry::Cloud& edge_points, const geometry::Cloud& cloud,
                                              double distance);
+// Their indices in `cloud`, ascending.
+[[nodiscard]] std::vector<int> segment_region_indices(const geometry::Cloud& edge_points,
+                                                      const geometry::Cloud& cloud, double distance);
 
 class RegionTracker {
  public:
@@ -38,7 +44,10 @@ class RegionTracker {
   // The regions of this update with their statuses (alive regions ascending by id, then the
   // Deleted ones ascending). Edges with fewer than min_edge_points points, or whose segmented cloud
   // has fewer than min_region_points, are no region (yet).
-  std::vector<Region> update(const mapping::CumulativeEdges& edges, const geometry::Cloud& cumulative_cloud);
+  // `cumulative_features` (one per cumulative point, e.g. the Tactile-Image features of §9.1, or
+  // nullptr) fills Region::features.
+  std::vector<Region> update(const mapping::CumulativeEdges& edges, const geometry::Cloud& cumulative_cloud,
+                             const std::vector<features::Fpfh>* cumulative_features = nullptr);
 
  private:
   RegionParams params_;
