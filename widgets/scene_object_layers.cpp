@@ -106,12 +106,12 @@ bool SceneObjectLayers::rebuild(const ViewerModel& model, const recognition::Tra
                             kHypothesisColour, shown->hypothesis.T_world_object);
     }
   }
-  if (db && session && session->has_ground_truth &&
-      static_cast<std::size_t>(snap->step) < session->ground_truth.T_world_object.size()) {
-    if (const auto truth = db->find(session->ground_truth.object))
-      if (const TriangleMesh* m = mesh_of(*truth))
+  const session::GroundTruth* truth = model.ground_truth();  // annotated over recorded (issue 7)
+  if (db && truth && static_cast<std::size_t>(snap->step) < truth->T_world_object.size()) {
+    if (const auto object = db->find(truth->object))
+      if (const TriangleMesh* m = mesh_of(*object))
         ghost_->set_mesh(*m, {}, kGroundTruthColour,
-                         session->ground_truth.T_world_object[static_cast<std::size_t>(snap->step)]);
+                         truth->T_world_object[static_cast<std::size_t>(snap->step)]);
   }
   if (session && static_cast<std::size_t>(snap->step) < session->steps.size()) {
     std::vector<Rgb> colours;

@@ -36,7 +36,7 @@ Result<PlotsOutcome> write_plots_figure(const widgets::FigureRecipe& recipe,
     request.series = series;
     request.total_steps = model.steps();
     request.current_step = model.step();
-    request.has_ground_truth = model.session() && model.session()->has_ground_truth;
+    request.has_ground_truth = model.ground_truth() != nullptr;  // annotated or recorded
     request.width = width;
     request.height = height;
     request.title = "Haptoscope plots: " + fs::path(recipe.session_path).filename().string() + ", " +
