@@ -19,6 +19,19 @@ constexpr std::size_t kPointBytes = 24;
 constexpr std::size_t kFeatureBytes = features::kFpfhSize * 4;
 constexpr std::int64_t kMaxParts = 100000;
 constexpr std::size_t kMaxPartPoints = 4000000;
+constexpr std::int64_t kMaxPartFieldCells = 64LL * 1024 * 1024;
+
+// The part_fields table (parts format 2). Created by write_parts in files of database format 2
+// that predate it (the objects table is untouched).
+constexpr const char* kPartFieldsSql =
+    "CREATE TABLE IF NOT EXISTS part_fields (object_name TEXT NOT NULL, part_index INTEGER NOT NULL, "
+    "df_resolution REAL NOT NULL, df_margin REAL NOT NULL, df_max_distance REAL NOT NULL, "
+    "df_origin_x REAL NOT NULL, df_origin_y REAL NOT NULL, df_origin_z REAL NOT NULL, "
+    "df_nx INTEGER NOT NULL, df_ny INTEGER NOT NULL, df_nz INTEGER NOT NULL, df_values BLOB NOT NULL, "
+    "PRIMARY KEY (object_name, part_index))";
+constexpr const char* kPartFieldColumns =
+    "df_resolution, df_margin, df_max_distance, df_origin_x, df_origin_y, df_origin_z, df_nx, df_ny, "
+    "df_nz, df_values";
 
 std::vector<std::uint8_t> encode_pose(const geometry::Pose& T) {
   const std::array<double, 16> m = geometry::to_row_major(T);
@@ -57,6 +70,51 @@ std::string where_of(const std::string& object, std::int64_t index) {
   return "part " + object + "#" + std::to_string(index);
 }
 
+// meta.parts_format: 0 without the key.
+Result<int> parts_format_of(sqlite3* db, const std::string& path) {
+  Stmt s(db, "SELECT value FROM meta WHERE key = 'parts_format'");
+  if (!s.valid()) return make_error(path, "meta", s.error());
+  const int rc = s.step();
+  if (rc == SQLITE_DONE) return 0;
+  if (rc != SQLITE_ROW || s.column_type(0) != SQLITE_TEXT)
+    return make_error(path, "meta.parts_format", "expected text");
+  const std::string v = s.column_text(0);
+  if (v.empty() || v.size() > 6 || v.find_first_not_of("0123456789") != std::string::npos)
+    return make_error(path, "meta.parts_format", "expected a positive integer, got \"" + v + "\"");
+  return std::stoi(v);
+}
+
+// The distance field of the current part_fields row (columns in kPartFieldColumns order).
+Result<geometry::DistanceField> read_field_row(const Stmt& s, const std::string& path,
+                                               const std::string& where) {
+  geometry::DistanceFieldParams dp;
+  dp.resolution = s.column_double(0);
+  dp.margin = s.column_double(1);
+  dp.max_distance = s.column_double(2);
+  const Eigen::Vector3d origin(s.column_double(3), s.column_double(4), s.column_double(5));
+  const std::int64_t nx = s.column_int(6), ny = s.column_int(7), nz = s.column_int(8);
+  if (nx < 2 || ny < 2 || nz < 2 || nx > 65536 || ny > 65536 || nz > 65536 ||
+      nx * ny * nz > kMaxPartFieldCells || !(dp.resolution > 0.0) || !(dp.max_distance > 0.0) ||
+      !(dp.margin >= 0.0) || !origin.allFinite())
+    return make_error(path, where + " distance field",
+                      "header out of range (df_nx/df_ny/df_nz 2..65536, at most " +
+                          std::to_string(kMaxPartFieldCells) +
+                          " cells, positive resolution and max_distance, finite origin)");
+  const auto bytes = s.column_blob(9);
+  const auto cells = static_cast<std::size_t>(nx * ny * nz);
+  auto values = decode_u16(bytes, cells);
+  if (!values)
+    return make_error(path, where + " df_values",
+                      std::to_string(bytes.size()) + " bytes, expected " + std::to_string(cells * 2) +
+                          " (nx*ny*nz uint16)");
+  geometry::DistanceField field;
+  if (!field.assign(dp, origin,
+                    Eigen::Vector3i(static_cast<int>(nx), static_cast<int>(ny), static_cast<int>(nz)),
+                    std::move(*values)))
+    return make_error(path, where + " df_values", "inconsistent distance field");
+  return field;
+}
+
 }  // namespace
 
 Status write_parts(const std::string& path, const std::vector<PartRecord>& parts,
@@ -77,6 +135,10 @@ Status write_parts(const std::string& path, const std::vector<PartRecord>& parts
                         "features: " + std::to_string(p.features.size()) +
                             ", expected one per sparse point (" + std::to_string(p.sparse_points.size()) +
                             ")");
+    if (p.distance_field.empty())
+      return make_error(path, where_of(p.object_name, p.part_index),
+                        "distance_field: empty (parts format " + std::to_string(kPartsFormat) +
+                            " stores one per part, over its dense cloud)");
   }
   if (std::string e = detail::exec(db->get(), "BEGIN IMMEDIATE"); !e.empty())
     return make_error(path, "", "cannot write: " + e);
@@ -85,6 +147,13 @@ Status write_parts(const std::string& path, const std::vector<PartRecord>& parts
     return make_error(path, where, what);
   };
   if (std::string e = detail::exec(db->get(), "DELETE FROM parts"); !e.empty()) return fail("parts", e);
+  if (std::string e = detail::exec(db->get(), kPartFieldsSql); !e.empty()) return fail("part_fields", e);
+  if (std::string e = detail::exec(db->get(), "DELETE FROM part_fields"); !e.empty())
+    return fail("part_fields", e);
+  Stmt ins_field(db->get(), std::string("INSERT INTO part_fields (object_name, part_index, ") +
+                                kPartFieldColumns +
+                                ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+  if (!ins_field.valid()) return fail("part_fields", ins_field.error());
   Stmt ins(db->get(), "INSERT INTO parts (" + detail::columns_csv(detail::part_columns()) +
                           ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
   if (!ins.valid()) return fail("parts", ins.error());
@@ -105,10 +174,26 @@ Status write_parts(const std::string& path, const std::vector<PartRecord>& parts
     ins.bind_blob(8, feats);
     if (ins.step() != SQLITE_DONE)
       return fail(where_of(p.object_name, p.part_index), detail::last_error(db->get()));
+    const geometry::DistanceField& f = p.distance_field;
+    ins_field.reset();
+    ins_field.bind_text(1, p.object_name);
+    ins_field.bind_int64(2, p.part_index);
+    ins_field.bind_double(3, f.params().resolution);
+    ins_field.bind_double(4, f.params().margin);
+    ins_field.bind_double(5, f.params().max_distance);
+    for (int k = 0; k < 3; ++k) ins_field.bind_double(6 + k, f.origin()[k]);
+    for (int k = 0; k < 3; ++k) ins_field.bind_int64(9 + k, f.dims()[k]);
+    const auto values = encode_u16(f.values());
+    ins_field.bind_blob(12, values);
+    if (ins_field.step() != SQLITE_DONE)
+      return fail(where_of(p.object_name, p.part_index) + " distance field", detail::last_error(db->get()));
   }
-  Stmt meta(db->get(), "INSERT OR REPLACE INTO meta (key, value) VALUES ('parts_params', ?1)");
+  Stmt meta(db->get(),
+            "INSERT OR REPLACE INTO meta (key, value) VALUES ('parts_params', ?1), "
+            "('parts_format', ?2)");
   if (!meta.valid()) return fail("meta", meta.error());
   meta.bind_text(1, params_json);
+  meta.bind_text(2, std::to_string(kPartsFormat));
   if (meta.step() != SQLITE_DONE) return fail("meta.parts_params", detail::last_error(db->get()));
   if (std::string e = detail::exec(db->get(), "COMMIT"); !e.empty()) return fail("", "cannot commit: " + e);
   return ok_status();
@@ -186,6 +271,40 @@ Result<std::vector<PartRecord>> read_parts(const std::string& path) {
   }
   if (rc != SQLITE_DONE)
     return make_error(path, "parts", "damaged database (SQLite: " + detail::last_error(db->get()) + ")");
+  if (out.empty()) return out;
+  auto format = parts_format_of(db->get(), path);
+  if (!format) return format.error();
+  if (*format > kPartsFormat)
+    return make_error(path, "meta.parts_format",
+                      "parts written by a newer Haptoscope (parts format " + std::to_string(*format) + " > " +
+                          std::to_string(kPartsFormat) +
+                          "); update Haptoscope or rebuild them with "
+                          "haptoscope db build ... --out " +
+                          path + " --parts");
+  if (*format < kPartsFormat)
+    return make_error(path, "meta.parts_format",
+                      "parts written by an older Haptoscope (parts format " +
+                          std::to_string(std::max(*format, 1)) + " < " + std::to_string(kPartsFormat) +
+                          ": format 2 stores the parts' distance fields); "
+                          "rebuild them with haptoscope db build ... --out " +
+                          path + " --parts");
+  Stmt f(db->get(), std::string("SELECT ") + kPartFieldColumns +
+                        " FROM part_fields WHERE object_name = ?1 AND part_index = ?2");
+  if (!f.valid()) return make_error(path, "part_fields", "cannot read: " + f.error());
+  for (PartRecord& p : out) {
+    const std::string where = where_of(p.object_name, p.part_index);
+    f.reset();
+    f.bind_text(1, p.object_name);
+    f.bind_int64(2, p.part_index);
+    const int frc = f.step();
+    if (frc == SQLITE_DONE) return make_error(path, where + " distance field", "missing from part_fields");
+    if (frc != SQLITE_ROW)
+      return make_error(path, "part_fields",
+                        "damaged database (SQLite: " + detail::last_error(db->get()) + ")");
+    auto field = read_field_row(f, path, where);
+    if (!field) return field.error();
+    p.distance_field = std::move(*field);
+  }
   return out;
 }
 
@@ -196,6 +315,9 @@ Result<PartsSummary> read_parts_summary(const std::string& path) {
   auto params = parts_params(db->get(), path);
   if (!params) return params.error();
   out.params_json = *params;
+  auto format = parts_format_of(db->get(), path);
+  if (!format) return format.error();
+  out.parts_format = *format;
   Stmt s(db->get(),
          "SELECT object_name, part_index, kind, length(edge_points), length(dense_points), "
          "length(sparse_points) FROM parts ORDER BY object_name, part_index");
@@ -213,6 +335,7 @@ Result<PartsSummary> read_parts_summary(const std::string& path) {
   }
   if (rc != SQLITE_DONE && rc != SQLITE_ROW)
     return make_error(path, "parts", "damaged database (SQLite: " + detail::last_error(db->get()) + ")");
+  if (!out.rows.empty() && out.parts_format == 0) out.parts_format = 1;
   return out;
 }
 

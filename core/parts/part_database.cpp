@@ -30,7 +30,9 @@ Result<PartDatabase> make_part_database(const database::Database& objects,
     part.model.coarse_points = std::move(r.sparse_points);
     part.model.features = std::move(r.features);
     part.fine_tree = geometry::KdTree(part.model.fine_points);
-    part.model.distance_field = geometry::DistanceField(part.fine_tree, field);
+    // The stored field (parts format 2); records made in memory get one built here.
+    part.model.distance_field = r.distance_field.empty() ? geometry::DistanceField(part.fine_tree, field)
+                                                         : std::move(r.distance_field);
     for (std::size_t i = 0; i < part.model.features.size(); ++i) {
       all_features.push_back(part.model.features[i]);
       refs.push_back({index, static_cast<int>(i)});

@@ -1,7 +1,8 @@
 #pragma once
 // The part database loaded for recognition (thesis §9.2, §9.3.2): every part of every object as one
-// "object" of a database::Database (dense cloud = fine cloud with its k-d tree and a distance field
-// built at load, sparse cloud = coarse cloud with its features, one feature index over all parts),
+// "object" of a database::Database (dense cloud = fine cloud with its k-d tree built at load and the
+// stored distance field, sparse cloud = coarse cloud with its features, one feature index over all
+// parts),
 // so that the region filters run the unchanged Batch RANSAC / BRICPSF machinery of core/recognition
 // against parts; plus, per part, its object (an index into the object database) and T_object_part.
 // A hypothesis of a region filter is (part, T_world_part).
@@ -31,7 +32,8 @@ struct PartDatabase {
 };
 
 // From part records (ordered by object, part index) of objects in `objects`; a record of an object
-// not in `objects` is an error. The distance fields use `objects.info.params.distance_field`.
+// not in `objects` is an error. A record's distance field is used as stored; a record without one
+// (made in memory) gets one built with `objects.info.params.distance_field`.
 [[nodiscard]] Result<PartDatabase> make_part_database(const database::Database& objects,
                                                       std::vector<database::PartRecord> records);
 

@@ -31,6 +31,9 @@ Result<std::vector<PartsBuildReport>> build_database_parts(
     if (!mesh) return mesh.error();
     const mapping::CumulativeEdges edges = object_edges(mesh->mesh, params);
     std::vector<database::PartRecord> parts = build_parts(object.info.name, edges, object.model, params);
+    // The distance field over each dense cloud (part frame), stored so that loading builds none.
+    for (auto& p : parts)
+      p.distance_field = geometry::DistanceField(p.dense_points, db->info.params.distance_field);
     PartsBuildReport r;
     r.object = object.info.name;
     r.edges = edges.edges().size();

@@ -1,7 +1,8 @@
 #pragma once
 // `haptoscope db build --parts`: the parts of every object of a built database (thesis §9.2), from the
 // object's mesh (loaded as the database build loads it: units, fit length, centred) and its stored
-// model, written into the database's parts table (database::write_parts, one transaction).
+// model, with the distance field over each part's dense cloud (the database's distance-field
+// parameters), written into the database's parts tables (database::write_parts, one transaction).
 
 #include <functional>
 #include <string>

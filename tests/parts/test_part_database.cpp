@@ -154,5 +154,126 @@ TEST_F(PartDatabaseTest, DamagedPartRowsAreRefusedWithTheField) {
   EXPECT_NE(s.error().message.find("nope#0"), std::string::npos) << s.error().message;
 }
 
+// Runs one SQL statement on the file (read-write), for constructing old or damaged files.
+void exec_sql(const std::string& file, const char* sql) {
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(file.c_str(), &raw), SQLITE_OK);
+  char* err = nullptr;
+  const int rc = sqlite3_exec(raw, sql, nullptr, nullptr, &err);
+  const std::string message = err != nullptr ? err : "";
+  sqlite3_free(err);
+  sqlite3_close(raw);
+  ASSERT_EQ(rc, SQLITE_OK) << sql << ": " << message;
+}
+
+TEST_F(PartDatabaseTest, DistanceFieldsAreStoredAndLoadedAsBuilt) {
+  testing::write_obj_cylinder(path("cyl.obj"));
+  const std::vector<database::BuildInput> inputs = {
+      box_input("box"),
+      database::BuildInput{"cyl", path("cyl.obj"), "", "test", "CC0-1.0", "m", 0.0, {"test"}}};
+  ASSERT_TRUE(database::build_database(inputs, database::testing::test_params(), path("db.hdb")));
+  ASSERT_TRUE(build_database_parts(path("db.hdb"), inputs, PartBuildParams{}));
+  auto db = database::load_database(path("db.hdb"));
+  ASSERT_TRUE(db);
+  auto records = database::read_parts(path("db.hdb"));
+  ASSERT_TRUE(records) << records.error().message;
+  ASSERT_EQ(records->size(), 3u);
+  auto summary = database::read_parts_summary(path("db.hdb"));
+  ASSERT_TRUE(summary);
+  EXPECT_EQ(summary->parts_format, database::kPartsFormat);
+  auto part_db = load_part_database(*db, path("db.hdb"));
+  ASSERT_TRUE(part_db) << part_db.error().message;
+  for (std::size_t i = 0; i < records->size(); ++i) {
+    const database::PartRecord& r = (*records)[i];
+    // Stored = a field built now from the dense cloud with the database's parameters, value for value.
+    const geometry::DistanceField rebuilt(r.dense_points, db->info.params.distance_field);
+    ASSERT_FALSE(r.distance_field.empty()) << r.object_name << "#" << r.part_index;
+    EXPECT_EQ(r.distance_field.dims(), rebuilt.dims());
+    EXPECT_EQ((r.distance_field.origin() - rebuilt.origin()).norm(), 0.0);
+    EXPECT_EQ(r.distance_field.params().resolution, rebuilt.params().resolution);
+    EXPECT_EQ(r.distance_field.values(), rebuilt.values());
+    // The loaded part database uses it: distances against the brute-force nearest dense point.
+    const auto& loaded = part_db->parts.objects[i].model;
+    EXPECT_EQ(loaded.distance_field.values(), rebuilt.values());
+    for (std::size_t k = 0; k < r.dense_points.size(); k += 97) {
+      const Eigen::Vector3d q = r.dense_points[k] + Eigen::Vector3d(0.003, -0.002, 0.004);
+      double exact = 1e9;
+      for (const auto& p : r.dense_points) exact = std::min(exact, (p - q).norm());
+      EXPECT_NEAR(loaded.distance_field.distance(q), exact, loaded.distance_field.max_error_inside());
+    }
+  }
+}
+
+TEST_F(PartDatabaseTest, PartsOfAnotherPartsFormatAreRefusedWithARebuildRequest) {
+  ASSERT_TRUE(database::build_database({box_input("box")}, database::testing::test_params(), path("db.hdb")));
+  ASSERT_TRUE(build_database_parts(path("db.hdb"), {box_input("box")}, PartBuildParams{}));
+  auto db = database::load_database(path("db.hdb"));
+  ASSERT_TRUE(db);
+  // Parts format 1: parts written before the fields were stored (no part_fields, no meta key).
+  exec_sql(path("db.hdb"), "DROP TABLE part_fields; DELETE FROM meta WHERE key = 'parts_format'");
+  auto old = database::read_parts(path("db.hdb"));
+  ASSERT_FALSE(old);
+  EXPECT_NE(old.error().message.find("parts format 1 < 2"), std::string::npos) << old.error().message;
+  EXPECT_NE(old.error().message.find("db build ... --out " + path("db.hdb") + " --parts"), std::string::npos)
+      << old.error().message;
+  auto old_db = load_part_database(*db, path("db.hdb"));
+  ASSERT_FALSE(old_db);
+  EXPECT_NE(old_db.error().message.find("parts format 1"), std::string::npos);
+  auto summary = database::read_parts_summary(path("db.hdb"));  // `db info` still works
+  ASSERT_TRUE(summary) << summary.error().message;
+  EXPECT_EQ(summary->parts_format, 1);
+  EXPECT_EQ(summary->rows.size(), 1u);
+  // Rebuilding the parts upgrades the file in place (the objects untouched).
+  ASSERT_TRUE(build_database_parts(path("db.hdb"), {box_input("box")}, PartBuildParams{}));
+  auto again = database::read_parts(path("db.hdb"));
+  ASSERT_TRUE(again) << again.error().message;
+  ASSERT_EQ(again->size(), 1u);
+  EXPECT_FALSE(again->front().distance_field.empty());
+  auto reloaded = database::load_database(path("db.hdb"));
+  ASSERT_TRUE(reloaded);
+  EXPECT_EQ(reloaded->info.content_hash, db->info.content_hash);
+  // A newer parts format.
+  exec_sql(path("db.hdb"), "UPDATE meta SET value = '3' WHERE key = 'parts_format'");
+  auto newer = database::read_parts(path("db.hdb"));
+  ASSERT_FALSE(newer);
+  EXPECT_NE(newer.error().message.find("newer Haptoscope (parts format 3 > 2)"), std::string::npos)
+      << newer.error().message;
+  exec_sql(path("db.hdb"), "UPDATE meta SET value = 'x2' WHERE key = 'parts_format'");
+  auto garbage = database::read_parts(path("db.hdb"));
+  ASSERT_FALSE(garbage);
+  EXPECT_NE(garbage.error().message.find("meta.parts_format"), std::string::npos);
+}
+
+TEST_F(PartDatabaseTest, DamagedOrMissingPartFieldsAreRefusedWithThePart) {
+  ASSERT_TRUE(database::build_database({box_input("box")}, database::testing::test_params(), path("db.hdb")));
+  ASSERT_TRUE(build_database_parts(path("db.hdb"), {box_input("box")}, PartBuildParams{}));
+  exec_sql(path("db.hdb"), "UPDATE part_fields SET df_values = substr(df_values, 1, 1000)");
+  auto cut = database::read_parts(path("db.hdb"));
+  ASSERT_FALSE(cut);
+  EXPECT_NE(cut.error().message.find("box#0 df_values"), std::string::npos) << cut.error().message;
+  EXPECT_NE(cut.error().message.find("1000 bytes"), std::string::npos) << cut.error().message;
+  exec_sql(path("db.hdb"), "UPDATE part_fields SET df_nx = 1");
+  auto header = database::read_parts(path("db.hdb"));
+  ASSERT_FALSE(header);
+  EXPECT_NE(header.error().message.find("box#0 distance field"), std::string::npos) << header.error().message;
+  exec_sql(path("db.hdb"), "DELETE FROM part_fields");
+  auto missing = database::read_parts(path("db.hdb"));
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.error().message.find("box#0 distance field: missing"), std::string::npos)
+      << missing.error().message;
+  // A part record without a field is not written (the file keeps its parts).
+  auto records = database::read_parts_summary(path("db.hdb"));
+  ASSERT_TRUE(records);
+  database::PartRecord bare;
+  bare.object_name = "box";
+  const Status s = database::write_parts(path("db.hdb"), {bare}, "{}");
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("box#0"), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("distance_field"), std::string::npos) << s.error().message;
+  auto after = database::read_parts_summary(path("db.hdb"));
+  ASSERT_TRUE(after);
+  EXPECT_EQ(after->rows.size(), 1u);
+}
+
 }  // namespace
 }  // namespace haptoscope::parts
