@@ -4,6 +4,8 @@
 #include <array>
 #include <set>
 
+#include "core/annotation/utf8.hpp"
+
 namespace haptoscope::annotation {
 namespace {
 
@@ -281,6 +283,8 @@ std::optional<Problem> check_annotations(const Annotations& a, const SessionShap
     if (std::string p = check_label_name(key.second); !p.empty()) return fail(k, row, "label", p);
     if (def.description.size() > kMaxNoteBytes)
       return fail(k, row, "description", "longer than " + std::to_string(kMaxNoteBytes) + " bytes");
+    if (auto at = invalid_utf8_at(def.description))
+      return fail(k, row, "description", "not valid UTF-8 (byte " + std::to_string(*at) + ")");
   }
   const auto has_label = [&](LabelKind kind, const std::string& label) {
     return a.labels.count({kind, label}) > 0;
@@ -292,6 +296,9 @@ std::optional<Problem> check_annotations(const Annotations& a, const SessionShap
     if (o.empty() || o.size() > kMaxNameBytes)
       return fail(object_key, "annotation_ground_truth_object", "object",
                   "expected 1 to " + std::to_string(kMaxNameBytes) + " bytes");
+    if (auto at = invalid_utf8_at(o))
+      return fail(object_key, "annotation_ground_truth_object", "object",
+                  "not valid UTF-8 (byte " + std::to_string(*at) + ")");
   } else if (!a.ground_truth_poses.empty()) {
     return fail(object_key, "annotation_ground_truth_object", "object",
                 "missing: poses are annotated, so the object must be too");
@@ -347,6 +354,8 @@ std::optional<Problem> check_annotations(const Annotations& a, const SessionShap
     if (step != -1 && !in_range(step)) return fail(k, row, "step", "-1 (the session) or " + steps_text);
     if (text.empty() || text.size() > kMaxNoteBytes)
       return fail(k, row, "text", "expected 1 to " + std::to_string(kMaxNoteBytes) + " bytes");
+    if (auto at = invalid_utf8_at(text))
+      return fail(k, row, "text", "not valid UTF-8 (byte " + std::to_string(*at) + ")");
   }
   for (const auto& [step, name] : a.bookmarks) {
     const Key k = key_of(Table::bookmark, step, 0);
@@ -354,6 +363,8 @@ std::optional<Problem> check_annotations(const Annotations& a, const SessionShap
     if (!in_range(step)) return fail(k, row, "step", steps_text);
     if (name.empty() || name.size() > kMaxNameBytes)
       return fail(k, row, "name", "expected 1 to " + std::to_string(kMaxNameBytes) + " bytes");
+    if (auto at = invalid_utf8_at(name))
+      return fail(k, row, "name", "not valid UTF-8 (byte " + std::to_string(*at) + ")");
   }
   return std::nullopt;
 }

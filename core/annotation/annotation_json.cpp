@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 namespace haptoscope::annotation {
 namespace {
@@ -264,6 +266,55 @@ class PathLocator {
   std::optional<std::size_t> found_;
 };
 
+// Annotation JSON nests 4 deep (root, section, row, pose); a file nesting deeper than this is refused
+// before parsing, so no recursion over the text (PathLocator, dump) can exhaust the stack.
+constexpr int kMaxJsonDepth = 32;
+
+// The byte offset of the first '[' or '{' (outside strings) that opens level kMaxJsonDepth + 1.
+std::optional<std::size_t> too_deep(const std::string& text) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) return i;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return std::nullopt;
+}
+
+// The JSON member holding the rows of `table`.
+std::string section_path(Table table) {
+  switch (table) {
+    case Table::label:
+      return "annotations.labels";
+    case Table::ground_truth_object:
+      return "annotations.ground_truth.object";
+    case Table::ground_truth_pose:
+      return "annotations.ground_truth.poses";
+    case Table::step_label:
+      return "annotations.step_labels";
+    case Table::image_label:
+      return "annotations.image_labels";
+    case Table::sensel_mask:
+      return "annotations.sensel_masks";
+    case Table::note:
+      return "annotations.notes";
+    case Table::bookmark:
+      return "annotations.bookmarks";
+  }
+  return "annotations";
+}
+
 Error located(const std::string& text, const std::string& source, const std::string& path,
               const std::string& what) {
   return Error{source + ":" + line_column(text, locate_json_path(text, path)) + ": " + path + ": " + what};
@@ -333,6 +384,9 @@ std::string annotations_to_json(const Annotations& a) {
 }
 
 Result<ParsedAnnotations> parse_annotations_json(const std::string& text, const std::string& source) {
+  if (auto at = too_deep(text))
+    return Error{source + ":" + line_column(text, *at) + ": nested more than " +
+                 std::to_string(kMaxJsonDepth) + " levels deep (annotation JSON nests 4)"};
   json root;
   try {
     root = json::parse(text);
@@ -383,17 +437,19 @@ Result<Annotations> import_annotations(const Annotations& current, const std::st
   for (const auto& [s, t] : in.notes) out.notes[s] = t;
   for (const auto& [s, n] : in.bookmarks) out.bookmarks[s] = n;
   if (std::optional<Problem> p = check_annotations(out, shape)) {
+    // Keep the "what" part after "TABLE, ROW: FIELD: ".
+    const std::string prefix = ": " + p->field + ": ";
+    const std::size_t cut = p->message.find(prefix);
+    const std::string what = cut == std::string::npos ? p->message : p->message.substr(cut + prefix.size());
     auto it = parsed->paths.find(p->key);
     if (it != parsed->paths.end()) {
-      // Keep the "what" part after "TABLE, ROW: FIELD: ".
-      const std::string prefix = ": " + p->field + ": ";
-      const std::size_t cut = p->message.find(prefix);
-      const std::string what = cut == std::string::npos ? p->message : p->message.substr(cut + prefix.size());
       const std::string path = p->key.table == Table::ground_truth_object ? it->second + "." + p->field
                                                                           : it->second + "." + p->field;
       return located(text, source, path, what);
     }
-    return Error{source + ": after import: " + p->message};
+    // A row the file does not list (e.g. poses imported without an object): the member of its table
+    // (or the nearest one the file has).
+    return located(text, source, section_path(p->key.table), what);
   }
   return out;
 }
@@ -440,6 +496,7 @@ std::string edit_to_json(const Edit& edit) {
 }
 
 Result<Edit> edit_from_json(const std::string& text_in) {
+  if (too_deep(text_in)) return Error{"nested more than " + std::to_string(kMaxJsonDepth) + " levels deep"};
   try {
     const json root = json::parse(text_in);
     only_members(root, {"description", "changes"}, "edit");

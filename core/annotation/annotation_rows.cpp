@@ -1,4 +1,5 @@
 #include "core/annotation/annotation_rows.hpp"
+#include "core/annotation/utf8.hpp"
 
 #include "core/session/blob_codec.hpp"
 #include "core/storage/sqlite_handle.hpp"
@@ -79,6 +80,8 @@ Result<std::string> text(const TableReader& r, const Statement& s, int column, c
   std::string t = s.column_text(column);
   if (t.size() > max_bytes)
     return r.bad(where, field, "longer than " + std::to_string(max_bytes) + " bytes").error();
+  if (auto at = invalid_utf8_at(t))  // exported as JSON, which must be UTF-8
+    return r.bad(where, field, "not valid UTF-8 (byte " + std::to_string(*at) + ")").error();
   return t;
 }
 
