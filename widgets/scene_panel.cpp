@@ -36,10 +36,11 @@ struct SceneLayers {
 struct ScenePanelState {
   std::unique_ptr<VtkView> view;
   std::unique_ptr<PointLayer> contacts, current, free_space, hypothesis, truth;
-  std::unique_ptr<PartsSceneLayer> regions;  // recognition by parts (parts_scene_layer.hpp)
+  std::unique_ptr<PartsSceneLayer> regions;             // recognition by parts (parts_scene_layer.hpp)
   std::unique_ptr<SceneEdgesLayer> edges;               // cumulative 3-D edges (scene_edges_layer.hpp)
   std::shared_ptr<const engine::StepResult> built_for;  // the snapshot the layers show
   std::int64_t built_selection = -2;
+  std::uint64_t built_truth = 0;  // ViewerModel::ground_truth_revision the layers show
   std::unique_ptr<SceneObjectLayers> surfaces;
   bool surfaces_complete = true;      // false while a mesh loads: rebuild on a later frame
   SceneSurfaceOptions built_surface;  // the options the surfaces were built with
@@ -72,6 +73,7 @@ void rebuild_layers(ScenePanelState& s, const ViewerModel& model, bool wait_for_
   const auto& snap = model.current();
   s.built_for = snap;
   s.built_selection = model.selected_id();
+  s.built_truth = model.ground_truth_revision();
   s.built_surface = s.layers.surface;
   s.surfaces_complete =
       s.surfaces->rebuild(model, shown_hypothesis(model), s.layers.surface, wait_for_meshes);
@@ -112,13 +114,12 @@ void rebuild_layers(ScenePanelState& s, const ViewerModel& model, bool wait_for_
   } else
     s.hypothesis->set_points(none, {}, {});
 
-  const session::Session* session = model.session();
+  const session::GroundTruth* truth = model.ground_truth();  // annotated over recorded (issue 7)
   std::optional<std::size_t> truth_object;
-  if (db && session && session->has_ground_truth) truth_object = db->find(session->ground_truth.object);
-  const auto& truth_poses = session ? session->ground_truth.T_world_object : std::vector<geometry::Pose>{};
-  if (truth_object && static_cast<std::size_t>(snap->step) < truth_poses.size())
+  if (db && truth) truth_object = db->find(truth->object);
+  if (truth_object && static_cast<std::size_t>(snap->step) < truth->T_world_object.size())
     s.truth->set_points(db->objects[*truth_object].model.fine_points, {}, kGroundTruthColour,
-                        truth_poses[static_cast<std::size_t>(snap->step)]);
+                        truth->T_world_object[static_cast<std::size_t>(snap->step)]);
   else
     s.truth->set_points(none, {}, {});
 }
@@ -212,7 +213,8 @@ void draw_scene_panel(PanelContext& ctx) {
   s.regions->draw_toggle(ctx.model);
   s.regions->update(ctx.model, s.layers.point_size * ctx.ui.scale);
   if (s.built_for != ctx.model.current() || s.built_selection != ctx.model.selected_id() ||
-      !s.surfaces_complete || s.built_surface.pad_images != s.layers.surface.pad_images ||
+      s.built_truth != ctx.model.ground_truth_revision() || !s.surfaces_complete ||
+      s.built_surface.pad_images != s.layers.surface.pad_images ||
       s.built_surface.residual_range_mm != s.layers.surface.residual_range_mm)
     rebuild_layers(s, ctx.model, ctx.ui.headless);
   apply_style(s, ctx.ui.scale);
