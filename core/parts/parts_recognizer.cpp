@@ -29,8 +29,8 @@ PartsStepOutput PartsRecognizer::step(const PartsStepInput& input, const std::at
   const geometry::Cloud no_free;
   const geometry::Cloud& free = input.free_cloud != nullptr ? *input.free_cloud : no_free;
 
-  std::vector<Region> regions =
-      tracker_.update(*input.edges, *input.cumulative_cloud, input.cumulative_features);
+  std::vector<Region> regions = tracker_.update(*input.edges, *input.cumulative_cloud,
+                                                input.cumulative_features, input.cumulative_normals);
   out.times.regions_ms = ms_since(t0);
 
   // Deleted regions hand their state to the region they were merged into.
@@ -52,7 +52,7 @@ PartsStepOutput PartsRecognizer::step(const PartsStepInput& input, const std::at
     rep.merged_from = r.merged_from;
     rep.merged_into = r.merged_into;
     if (r.status != RegionStatus::deleted) {
-      const RegionInput in{input.step, &r.points, &free, &r.features};
+      const RegionInput in{input.step, &r.points, &free, &r.features, &r.normals};
       auto it = filters_.find(r.id);
       if (r.status == RegionStatus::merged || it == filters_.end()) {
         if (it != filters_.end()) filters_.erase(it);

@@ -27,6 +27,8 @@ struct PartsStepInput {
   const geometry::Cloud* free_cloud = nullptr;        // PC_free,t (may be null / empty)
   // Per point of cumulative_cloud: Tactile-Image features (§9.1, mapping::StepMaps), or null.
   const std::vector<features::Fpfh>* cumulative_features = nullptr;
+  // Per point of cumulative_cloud: the pads' normals (mapping::StepMaps::cumulative_normals), or null.
+  const std::vector<Eigen::Vector3d>* cumulative_normals = nullptr;
 };
 
 struct RegionReport {

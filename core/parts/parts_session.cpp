@@ -45,8 +45,12 @@ Status run_parts_session(const session::Session& session, const PartDatabase& pa
     out.free_points = maps.free_space_cloud.size();
     out.edges = edges.edges().size();
     out.mapping_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const PartsStepInput in{step.index, &edges, &maps.cumulative_cloud,
-                            rp.use_free_space ? &maps.free_space_cloud : nullptr, &maps.cumulative_features};
+    const PartsStepInput in{step.index,
+                            &edges,
+                            &maps.cumulative_cloud,
+                            rp.use_free_space ? &maps.free_space_cloud : nullptr,
+                            &maps.cumulative_features,
+                            &maps.cumulative_normals};
     out.out = recognizer.step(in, cancel);
     if (on_step) on_step(out);
   }

@@ -23,6 +23,8 @@ std::vector<TrackedHypothesis> RegionFilter::ransac(const RegionInput& input, st
   if (params_.tactile_image_features && input.features != nullptr &&
       input.features->size() == input.points->size())
     ri.features = input.features;  // §9.1
+  if (params_.tactile_normals && input.normals != nullptr && input.normals->size() == input.points->size())
+    ri.normals = input.normals;  // the pads' normals, as the whole-object methods use them
   ri.ops = &recognition::field_ops();
   ri.keep = params_.num_hypotheses;
   rd::RansacRun run =

@@ -23,6 +23,9 @@ struct RegionInput {
   // Per point of `points`: Tactile-Image features (§9.1), used when params.tactile_image_features;
   // nullptr or another size: the FPFH of the region cloud.
   const std::vector<features::Fpfh>* features = nullptr;
+  // Per point of `points`: the pads' normals (mapping::StepMaps::cumulative_normals), used when
+  // params.tactile_normals; nullptr or another size: normals estimated from the region cloud.
+  const std::vector<Eigen::Vector3d>* normals = nullptr;
 };
 
 // A Deleted region's state handed to the Merged region that absorbed it.

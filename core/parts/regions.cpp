@@ -43,7 +43,10 @@ geometry::Cloud segment_region(const geometry::Cloud& edge_points, const geometr
 
 std::vector<Region> RegionTracker::update(const mapping::CumulativeEdges& edges,
                                           const geometry::Cloud& cumulative_cloud,
-                                          const std::vector<features::Fpfh>* cumulative_features) {
+                                          const std::vector<features::Fpfh>* cumulative_features,
+                                          const std::vector<Eigen::Vector3d>* cumulative_normals) {
+  const bool with_normals =
+      cumulative_normals != nullptr && cumulative_normals->size() == cumulative_cloud.size();
   const bool with_features =
       cumulative_features != nullptr && cumulative_features->size() == cumulative_cloud.size();
   std::vector<Region> alive;
@@ -55,6 +58,7 @@ std::vector<Region> RegionTracker::update(const mapping::CumulativeEdges& edges,
     for (int i : segment_region_indices(e.points, cumulative_cloud, params_.region_distance)) {
       r.points.push_back(cumulative_cloud[static_cast<std::size_t>(i)]);
       if (with_features) r.features.push_back((*cumulative_features)[static_cast<std::size_t>(i)]);
+      if (with_normals) r.normals.push_back((*cumulative_normals)[static_cast<std::size_t>(i)]);
     }
     if (static_cast<int>(r.points.size()) < params_.min_region_points) continue;
     alive.push_back(std::move(r));

@@ -21,13 +21,13 @@ enum class RegionStatus { new_region, modified, unchanged, merged, deleted };
 struct Region {
   int id = -1;  // the cumulative edge id (stable; a merge keeps the oldest id)
   RegionStatus status = RegionStatus::new_region;
-  geometry::Cloud edge_points;   // the edge's (sparsely filtered) points
-  geometry::Cloud points;        // the segmented input cloud (PC_cum points)
-  int previous_points = 0;       // point count at the previous update (0 when New)
-  std::vector<int> merged_from;  // Merged: the Deleted region ids it absorbed
-  int merged_into = -1;          // Deleted: the region id it went into
-  // Per point of `points`: its PC_cum feature, when update() was given them.
-  std::vector<features::Fpfh> features;
+  geometry::Cloud edge_points;           // the edge's (sparsely filtered) points
+  geometry::Cloud points;                // the segmented input cloud (PC_cum points)
+  std::vector<features::Fpfh> features;  // per point: its PC_cum feature, when update() was given them
+  std::vector<Eigen::Vector3d> normals;  // per point: its PC_cum pad normal, when update() was given them
+  int previous_points = 0;               // point count at the previous update (0 when New)
+  std::vector<int> merged_from;          // Merged: the Deleted region ids it absorbed
+  int merged_into = -1;                  // Deleted: the region id it went into
 };
 
 // The points of `cloud` within `distance` of a point of `edge_points`.
@@ -45,9 +45,11 @@ class RegionTracker {
   // Deleted ones ascending). Edges with fewer than min_edge_points points, or whose segmented cloud
   // has fewer than min_region_points, are no region (yet).
   // `cumulative_features` (one per cumulative point, e.g. the Tactile-Image features of §9.1, or
-  // nullptr) fills Region::features.
+  // nullptr) fills Region::features; `cumulative_normals` (one per cumulative point: the pads' normals,
+  // mapping::StepMaps, or nullptr) fills Region::normals.
   std::vector<Region> update(const mapping::CumulativeEdges& edges, const geometry::Cloud& cumulative_cloud,
-                             const std::vector<features::Fpfh>* cumulative_features = nullptr);
+                             const std::vector<features::Fpfh>* cumulative_features = nullptr,
+                             const std::vector<Eigen::Vector3d>* cumulative_normals = nullptr);
 
  private:
   RegionParams params_;

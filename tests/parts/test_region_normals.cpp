@@ -1,0 +1,51 @@
+// The pads' normals in recognition by parts: the regions carry the normals (mapping::StepMaps::
+// cumulative_normals) of the PC_cum points they segment, as the whole-object methods take them
+// (RecognitionParams::tactile_normals) instead of PCA normals flipped away from the region's centroid.
+
+#include <gtest/gtest.h>
+
+#include "core/parts/regions.hpp"
+
+namespace haptoscope::parts {
+namespace {
+
+TEST(RegionNormals, RegionsCarryTheNormalsOfTheirPoints) {
+  mapping::CumulativeEdges edges;
+  sensor::TactileEdge3d e;
+  for (int i = 0; i <= 20; ++i) {
+    e.points.emplace_back(0.002 * i, 0.0, 0.0);
+    e.sensels.push_back(i);
+  }
+  e.end_points.push_back({0, e.points.front(), Eigen::Vector3d(-1, 0, 0), false});
+  e.end_points.push_back({20, e.points.back(), Eigen::Vector3d(1, 0, 0), false});
+  edges.add({e}, 0);
+  geometry::Cloud cloud;
+  std::vector<Eigen::Vector3d> normals;
+  for (int i = 0; i < 60; ++i) {  // every third point near the edge, the others 5 cm away
+    cloud.emplace_back(0.001 * i, i % 3 == 0 ? 0.002 : 0.05, 0.0);
+    normals.push_back(Eigen::AngleAxisd(0.01 * i, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ());
+  }
+  RegionParams rp;
+  rp.min_edge_points = 1;
+  rp.min_region_points = 1;
+  RegionTracker tracker(rp);
+  const std::vector<Region> regions = tracker.update(edges, cloud, nullptr, &normals);
+  ASSERT_EQ(regions.size(), 1u);
+  const Region& r = regions.front();
+  ASSERT_GE(r.points.size(), 15u);  // the near points (the edge is voxel-filtered at 2 mm)
+  ASSERT_EQ(r.normals.size(), r.points.size());
+  EXPECT_TRUE(r.features.empty());
+  for (std::size_t k = 0; k < r.points.size(); ++k) {
+    const int i = static_cast<int>(std::lround(r.points[k].x() / 0.001));  // the source point's index
+    EXPECT_EQ(r.normals[k], normals[static_cast<std::size_t>(i)]) << k;
+  }
+  // Normals of another size than the cloud are not used.
+  normals.pop_back();
+  RegionTracker other(rp);
+  const std::vector<Region> without = other.update(edges, cloud, nullptr, &normals);
+  ASSERT_EQ(without.size(), 1u);
+  EXPECT_TRUE(without.front().normals.empty());
+}
+
+}  // namespace
+}  // namespace haptoscope::parts
