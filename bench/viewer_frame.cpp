@@ -10,15 +10,27 @@
 //   3. open session to first frame (budget <= 1 s): open_session() (database already open) to the
 //      first drawn frame, and to the first frame showing results, for a session without stored
 //      results (engine starts) and one with them (served from the cache).
-// Input: a 40-step WUC session (ground preset, six hi-res pads) recorded here, free space shown, and
-// a four-object database built here. A frame is timed from begin_imgui_frame() to glFinish().
+// Input: a 40-step session with ~50k cumulative contact points and free-space voxels (issue 5 §6),
+// shown with the free-space layer on, and a four-object database built here. The simulated grippers
+// cannot reach 50k points (a recorded 40-step WUC session with six hi-res pads has ~480: ~12 contact
+// sensels per step, fused at the 5 mm voxel leaf), so the session is written here through the real
+// session store (SessionWriter, read back by the engine like any recording): six palm-sized pads of
+// 18 x 12 sensels at the standard 5 mm pitch press flat on 240 tiles of a 0.54 m crate's five upper
+// faces (six per step, spread over the faces), every sensel in contact (compression 30-70 %), and
+// each sensel's approach along the face normal (25 cm) is free-space ray evidence. The engine maps and
+// recognises it with the default parameters: 51.6k cumulative points at step 39 and ~3k free-space
+// points (res_free 4 cm), so the frames draw what a user opening such a session sees.
+// A frame is timed from begin_imgui_frame() to glFinish().
 // Usage: bench_viewer_frame [OBJECT] (default hex_nut; an asset name from assets/manifest.json)
 
 #include <GL/glew.h>  // glFinish (GL/osmesa.h stays in osmesa_context.cpp)
 #include <imgui.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -29,7 +41,8 @@
 #include "app/render/osmesa_context.hpp"
 #include "core/assets/manifest.hpp"
 #include "core/database/database_build.hpp"
-#include "core/recording/recorder.hpp"
+#include "core/sensor/sensor_layouts.hpp"
+#include "core/session/session_store.hpp"
 #include "widgets/imgui_renderer.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/viewer_frame.hpp"
@@ -78,26 +91,97 @@ struct Viewer {
   }
 };
 
-void record(const std::string& object, const std::string& path) {
-  auto manifest = assets::load_manifest(assets::default_manifest_path());
-  if (!manifest) die(manifest.error().message);
-  auto entry = assets::find_object(*manifest, object);
-  if (!entry) die(entry.error().message);
-  recording::RecordOptions o;
-  o.mesh_path = entry->file;
-  if (!sim::parse_units(entry->units, o.mesh_options.units)) die("units of " + object + ": " + entry->units);
-  o.mesh_options.fit_max_length = entry->fit_max_length;
-  o.preset = "ground";
-  o.strategy = recording::Strategy::wuc;
-  o.steps = 40;
-  o.pad_kind = sensor::PadKind::hi_res;
-  o.seed = 11;
-  o.out_path = path;
-  o.overwrite = true;
-  auto summary = recording::record_session(o);
-  if (!summary) die(summary.error().message);
-  std::printf("session: %s, 40 steps WUC, ground, 6 hi-res pads: %d contact sensels, recorded in %.1f s\n",
-              object.c_str(), summary->contact_points, summary->seconds);
+// The dense session (see the header): a 0.54 m crate (centre (0, 0, 0.27), on the ground) whose five
+// upper faces are tiled by 6 x 9 pad-sized tiles each; step s presses the six pads flat on six of the
+// 270 tiles (a fixed permutation, so the steps are spread over the faces).
+constexpr int kSteps = 40, kPads = 6, kPadRows = 18, kPadCols = 12;
+constexpr double kPitch = 0.005, kHalfSide = 0.27, kApproach = 0.25;
+
+struct Tile {
+  Eigen::Vector3d centre, normal, u;  // u: the pads' row direction
+};
+
+std::vector<Tile> crate_tiles() {
+  const Eigen::Vector3d centre(0, 0, kHalfSide);
+  const std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, 5> faces = {{{{1, 0, 0}, {0, 0, 1}},
+                                                                             {{-1, 0, 0}, {0, 0, 1}},
+                                                                             {{0, 1, 0}, {0, 0, 1}},
+                                                                             {{0, -1, 0}, {0, 0, 1}},
+                                                                             {{0, 0, 1}, {1, 0, 0}}}};
+  const double tile_u = kPadRows * kPitch, tile_v = kPadCols * kPitch;  // 9 x 6 cm
+  std::vector<Tile> tiles;
+  for (const auto& [n, u] : faces) {
+    const Eigen::Vector3d v = (-n).cross(u);
+    for (int i = 0; i < static_cast<int>(2 * kHalfSide / tile_u + 1e-9); ++i)
+      for (int j = 0; j < static_cast<int>(2 * kHalfSide / tile_v + 1e-9); ++j)
+        tiles.push_back({centre + kHalfSide * n + (-kHalfSide + (i + 0.5) * tile_u) * u +
+                             (-kHalfSide + (j + 0.5) * tile_v) * v,
+                         n, u});
+  }
+  return tiles;
+}
+
+// Writes the dense session through the real session store; returns the contact sensels written.
+int write_dense_session(const std::string& path) {
+  std::vector<sensor::SensorLayout> pads;
+  for (int id = 0; id < kPads; ++id) {
+    sensor::SensorLayout l =
+        sensor::make_pad_layout(sensor::PadKind::standard, id, "palm" + std::to_string(id));
+    l.rows = kPadRows;
+    l.cols = kPadCols;
+    l.sensel_xy.clear();
+    for (int r = 0; r < l.rows; ++r)
+      for (int c = 0; c < l.cols; ++c)
+        l.sensel_xy.emplace_back((r - 0.5 * (l.rows - 1)) * kPitch, (c - 0.5 * (l.cols - 1)) * kPitch);
+    l.gain.assign(l.sensel_xy.size(), 1.0);
+    pads.push_back(l);
+  }
+  session::SessionMetadata meta;
+  meta.created_utc = "2026-12-13T00:00:00Z";
+  meta.tool_version = "bench_viewer_frame";
+  meta.preset = "ground";
+  meta.strategy = "manual";
+  meta.sensor_kind = "standard";
+  meta.notes = "bench_viewer_frame: dense synthetic session (crate tiles, 6 palm pads 18x12 at 5 mm)";
+  auto writer = session::SessionWriter::create(path, meta, pads, "", "", true);
+  if (!writer) die(writer.error().message);
+  const std::vector<Tile> tiles = crate_tiles();
+  if (tiles.size() < static_cast<std::size_t>(kSteps * kPads)) die("too few crate tiles");
+  int contacts = 0;
+  for (int s = 0; s < kSteps; ++s) {
+    session::Step step;
+    step.index = s;
+    step.action = "press";
+    for (int k = 0; k < kPads; ++k) {
+      const std::size_t t = static_cast<std::size_t>((s * kPads + k) * 97) % tiles.size();  // 97, 270 coprime
+      const Tile& tile = tiles[t];
+      const sensor::SensorLayout& l = pads[static_cast<std::size_t>(k)];
+      sensor::TactileImage image;
+      image.sensor_id = l.id;
+      Eigen::Matrix3d R;  // pad x along u, z (outward from the pad) into the crate
+      R.col(0) = tile.u;
+      R.col(2) = -tile.normal;
+      R.col(1) = R.col(2).cross(R.col(0));
+      image.T_world_sensor.linear() = R;
+      image.T_world_sensor.translation() = tile.centre + 0.5 * l.foam_thickness * tile.normal;
+      for (int r = 0; r < l.rows; ++r)
+        for (int c = 0; c < l.cols; ++c) {  // compression share 0.3 .. 0.7, a bump per pad
+          const double share =
+              0.5 + 0.2 * std::sin(M_PI * r / (l.rows - 1)) * std::cos(M_PI * c / (l.cols - 1) + s);
+          image.signals.push_back(static_cast<float>(share * l.e_max));
+          ++contacts;
+          // The pad came in along the tile's normal: free from kApproach out down to its foam base.
+          const Eigen::Vector2d& xy = l.sensel_xy[static_cast<std::size_t>(r * l.cols + c)];
+          const Eigen::Vector3d base = image.T_world_sensor * Eigen::Vector3d(xy.x(), xy.y(), 0.0);
+          step.free_space.ray_origins.push_back((base + kApproach * tile.normal).cast<float>());
+          step.free_space.ray_ends.push_back(base.cast<float>());
+        }
+      step.images.push_back(std::move(image));
+    }
+    if (Status st = (*writer)->append_step(step); !st) die(st.error().message);
+  }
+  if (Status st = (*writer)->close(); !st) die(st.error().message);
+  return contacts;
 }
 
 void build_database(const std::string& object, const std::string& path) {
@@ -155,7 +239,9 @@ int main(int argc, char** argv) {
   const fs::path dir = fs::temp_directory_path() / "bench_viewer_frame";
   fs::create_directories(dir);
   const std::string session = (dir / "session.hsession").string(), db = (dir / "objects.hdb").string();
-  record(object, session);
+  const int sensels = write_dense_session(session);
+  std::printf("session: %d steps, %d pads of %dx%d sensels at %.0f mm (crate tiles), %d contact sensels\n",
+              kSteps, kPads, kPadRows, kPadCols, 1000 * kPitch, sensels);
   build_database(object, db);
 
   auto context = app::OsMesaContext::create(kWidth, kHeight);
@@ -202,12 +288,15 @@ int main(int argc, char** argv) {
     recognition::RecognitionParams changed = warm->model.params();
     changed.num_triplets += 1;
     warm->model.set_params(changed);
-    std::vector<double> rerun;
+    std::vector<double> rerun, rerun_new_step;  // all frames; the frames that showed a new step
     while (warm->model.engine_running() && rerun.size() < 5000) {
       if (warm->model.published() > 0) warm->model.set_step(warm->model.published() - 1);
+      const auto before = warm->model.current();
       rerun.push_back(warm->frame());
+      if (warm->model.current() != before) rerun_new_step.push_back(rerun.back());
     }
     print_times("engine re-running, view follows the newest step", rerun);
+    print_times("  of which the frames showing a new step (3-D rebuilt)", rerun_new_step);
     const double p95_idle = percentile(idle, 0.95), p95_rerun = percentile(rerun, 0.95);
     std::printf("  re-running / idle p95: %.2fx; budget p95 <= 33 ms: %s (%.1f ms)\n",
                 p95_idle > 0 ? p95_rerun / p95_idle : 0.0, p95_rerun <= 33.0 ? "met" : "NOT met", p95_rerun);
