@@ -39,8 +39,10 @@ class PartsEngineRecognizer final : public recognition::Recognizer {
     }
     const geometry::Cloud none;
     const geometry::Cloud& cloud = input.contact_cloud != nullptr ? *input.contact_cloud : none;
-    const parts::PartsStepInput in{input.step, &edges_, &cloud,
-                                   params_.filter.use_free_space ? input.free_cloud : nullptr};
+    // As parts::run_parts_session: the pads' normals and the Tactile-Image features of PC_cum's points.
+    const parts::PartsStepInput in{input.step,     &edges_,
+                                   &cloud,         params_.filter.use_free_space ? input.free_cloud : nullptr,
+                                   input.features, input.normals};
     auto view = std::make_shared<PartsStepView>();
     view->step = input.step;
     view->out = recognizer_.step(in, cancel);
