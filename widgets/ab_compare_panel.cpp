@@ -59,6 +59,9 @@ void ensure_b(PanelContext& ctx, AbState& s) {
   if (!ctx.ui.headless && !s.requested) return;
   s.started_for = key;
   s.b = std::make_unique<ViewerModel>();
+  // B shares A's session file in this process: its annotations open read-only behind A's lock, which
+  // its log would report on stderr as "being annotated by pid <this one>"; B's failures show in the panel.
+  s.b->log().set_echo(false);
   s.b->configure(m, p);
   if (Status st = s.b->open_database(a.database_path()); !st)
     s.error = st.error().message;
