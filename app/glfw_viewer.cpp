@@ -6,6 +6,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -26,6 +27,11 @@ namespace {
 
 std::string glfw_error;
 void on_glfw_error(int code, const char* text) { glfw_error = std::to_string(code) + ": " + text; }
+
+// Ctrl+C in the terminal (SIGINT) or SIGTERM closes the window the normal way, so that the layout
+// (imgui.ini) and the recent files are saved as on File > Quit.
+volatile std::sig_atomic_t stop_requested = 0;
+void on_stop_signal(int) { stop_requested = 1; }
 
 std::filesystem::path self_directory() {
   std::error_code ec;
@@ -105,7 +111,9 @@ Status run_glfw_viewer(const ViewOptions& options) {
       (void)ui->recent.note_opened(widgets::RecentKind::session, options.session_path);
     ui->export_figure = [&](const widgets::ExportChoice& c) { export_figure(*model, *ui, window, c); };
     bool quit = false;
-    while (!quit && !glfwWindowShouldClose(window)) {
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
+    while (!quit && !stop_requested && !glfwWindowShouldClose(window)) {
       // Wake at least every 50 ms so that engine results and playback show without input events.
       glfwWaitEventsTimeout(ui->playing || model->engine_running() ? 0.016 : 0.05);
       ImGui_ImplGlfw_NewFrame();

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "widgets/panel.hpp"
+#include "widgets/view_settings.hpp"
 
 namespace haptoscope::widgets {
 
@@ -28,14 +29,16 @@ Result<FigureRecipe> export_recipe(ViewerModel& model, ViewerUi& ui, const Expor
   if (choice.panel == "window") {
     r.width = std::clamp(window_width, 16, 8192);
     r.height = std::clamp(window_height, 16, 8192);
-  } else {  // one panel filling the image, at the headless default size
+  } else if (const auto size = panel_figure_size(ui, choice.panel)) {  // the panel as on screen
+    r.width = std::clamp(size->width, 16, 8192);
+    r.height = std::clamp(size->height, 16, 8192);
+  } else {  // not drawn (closed, or a hidden tab): the headless default size
     r.width = 900;
     r.height = 700;
   }
   r.selected_id = model.selected_id();
   PanelContext ctx{model, ui};
-  for (const auto& p : panels())
-    if (p.save_settings) r.panel_settings[p.name] = p.save_settings(ctx);
+  r.panel_settings = save_view_settings(ctx);
   return r;
 }
 

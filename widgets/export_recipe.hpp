@@ -14,7 +14,8 @@
 namespace haptoscope::widgets {
 
 // window_width x window_height: the whole window's size (points) when the choice is "window"; one panel
-// is rendered at 900x700. An error when no session or database is open.
+// gets the content area it has on screen (the image: that area with a title bar and padding, times the
+// scale; 900x700 when the panel is not shown). An error when no session or database is open.
 [[nodiscard]] Result<FigureRecipe> export_recipe(ViewerModel& model, ViewerUi& ui, const ExportChoice& choice,
                                                  int window_width, int window_height);
 

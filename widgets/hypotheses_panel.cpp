@@ -164,4 +164,13 @@ void draw_hypotheses_panel(PanelContext& ctx) {
                ImGui::GetContentRegionAvail().y);
 }
 
+nlohmann::json save_hypotheses_settings(PanelContext& ctx) {
+  return {{"k", ctx.ui.panel_state<HypothesesPanelState>("hypotheses").k}};
+}
+
+void load_hypotheses_settings(PanelContext& ctx, const nlohmann::json& j) {
+  if (j.contains("k") && j["k"].is_number_integer())
+    ctx.ui.panel_state<HypothesesPanelState>("hypotheses").k = std::clamp(j["k"].get<int>(), 1, 100);
+}
+
 }  // namespace haptoscope::widgets

@@ -88,11 +88,12 @@ Result<std::vector<InputAction>> load_input_script(const std::string& path) {
         act.steps = a.value("steps", 4);
         if (act.steps < 1 || act.steps > 1000) return Error{where + ": steps: expected an integer 1..1000"};
       }
-    } else if (a.contains("click_at")) {
-      const auto& p = a["click_at"];
+    } else if (a.contains("click_at") || a.contains("move_to")) {
+      const char* what = a.contains("click_at") ? "click_at" : "move_to";
+      const auto& p = a[what];
       if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
-        return Error{where + ": click_at: expected [x, y] in pixels"};
-      act.kind = InputAction::Kind::click_at;
+        return Error{where + ": " + what + ": expected [x, y] in pixels"};
+      act.kind = a.contains("click_at") ? InputAction::Kind::click_at : InputAction::Kind::move_to;
       act.x = p[0].get<float>();
       act.y = p[1].get<float>();
     } else if (a.contains("key")) {
@@ -113,7 +114,7 @@ Result<std::vector<InputAction>> load_input_script(const std::string& path) {
       act.kind = InputAction::Kind::frames;
       act.frames = a["frames"].get<int>();
     } else {
-      return Error{where + ": expected one of click, drag, click_at, key, text, frames"};
+      return Error{where + ": expected one of click, drag, click_at, move_to, key, text, frames"};
     }
     out.push_back(std::move(act));
   }
@@ -191,6 +192,10 @@ Status InputPlayer::before_frame(ImGuiIO& io) {
     case InputAction::Kind::click_at:
       io.MousePos = ImVec2(act.x, act.y);
       phase_ = 1;
+      return ok_status();
+    case InputAction::Kind::move_to:  // one frame sees the pointer there
+      io.MousePos = ImVec2(act.x, act.y);
+      idle_left_ = 1;
       return ok_status();
     case InputAction::Kind::key:
       io.KeyCtrl = act.ctrl;

@@ -10,6 +10,7 @@
 //   {"click": "tactile.pad.1", "at": [0.125, 0.5], "button": "right"}   at a fraction of its rect
 //   {"drag": "scene.gizmo.translate.x", "by": [40, 0], "steps": 4}  press on an item, move, release
 //   {"click_at": [x, y]}                     left click at pixels (top-left origin)
+//   {"move_to": [x, y]}                      the pointer rests there, no click (e.g. off every item)
 //   {"key": "Z", "ctrl": true, "shift": false}  one key (a letter or digit, Enter, Tab, Escape, ...)
 //   {"text": "slipped"}                       characters typed into the focused text field
 //   {"frames": 3}                             idle frames (layout, engine restarts)
@@ -34,11 +35,11 @@ void note_rect(const std::string& id, const ItemRect& rect);  // a rect that is 
 [[nodiscard]] const std::map<std::string, ItemRect>& noted_items();
 
 struct InputAction {
-  enum class Kind { click, click_at, key, text, frames, drag } kind = Kind::frames;
+  enum class Kind { click, click_at, key, text, frames, drag, move_to } kind = Kind::frames;
   std::string item;                // click, drag
   float at_u = 0.5f, at_v = 0.5f;  // click, drag: where in the item's rect (fractions)
   int button = 0;                  // click: 0 left, 1 right
-  float x = 0, y = 0;              // click_at; drag: the move in pixels
+  float x = 0, y = 0;              // click_at, move_to; drag: the move in pixels
   int steps = 4;                   // drag: frames the move takes
   int key = 0;                     // key: the key code (GLFW codes, as the providers map them)
   bool ctrl = false, shift = false;

@@ -55,8 +55,11 @@ struct PanelInfo {
 // The panels (one file each: widgets/<name>_panel.cpp).
 void draw_timeline_panel(PanelContext& ctx);
 void draw_tactile_panel(PanelContext& ctx);
-nlohmann::json save_tactile_settings(PanelContext& ctx);  // where each pad's heatmap was drawn
+nlohmann::json save_tactile_settings(PanelContext& ctx);  // where each pad's heatmap was drawn, toggles
+void load_tactile_settings(PanelContext& ctx, const nlohmann::json& settings);
 void draw_hypotheses_panel(PanelContext& ctx);
+nlohmann::json save_hypotheses_settings(PanelContext& ctx);  // k
+void load_hypotheses_settings(PanelContext& ctx, const nlohmann::json& settings);
 void draw_plots_panel(PanelContext& ctx);
 void draw_parameters_panel(PanelContext& ctx);
 void draw_session_panel(PanelContext& ctx);

@@ -12,9 +12,11 @@ bool movable_run(const ViewerModel& model) { return model.method() == recognitio
 const std::array kPanels = {
     PanelInfo{"timeline", "Timeline", slot::top, draw_timeline_panel},
     PanelInfo{"scene", "3-D Scene", slot::left, draw_scene_panel, save_scene_settings, load_scene_settings},
-    PanelInfo{"tactile", "Tactile Images", slot::center, draw_tactile_panel, save_tactile_settings},
+    PanelInfo{"tactile", "Tactile Images", slot::center, draw_tactile_panel, save_tactile_settings,
+              load_tactile_settings},
     PanelInfo{"plots", "Plots", slot::right, draw_plots_panel},
-    PanelInfo{"hypotheses", "Hypotheses", slot::bottom_left, draw_hypotheses_panel},
+    PanelInfo{"hypotheses", "Hypotheses", slot::bottom_left, draw_hypotheses_panel, save_hypotheses_settings,
+              load_hypotheses_settings},
     PanelInfo{"parameters", "Parameters", slot::bottom_center, draw_parameters_panel},
     PanelInfo{"session", "Session info", slot::bottom_right, draw_session_panel},
     PanelInfo{"log", "Log", slot::bottom_right, draw_log_panel},

@@ -28,6 +28,7 @@ struct SceneLayers {
   bool hypothesis = true;
   bool hypothesis_points = false;  // the object's points (shown anyway while its mesh is unavailable)
   bool ground_truth = false;
+  bool colour_by_height = false;  // contacts coloured by height z (else by acquisition step)
   float free_opacity = 0.35f;
   float point_size = 5.0f;      // pixels at scale 1
   SceneSurfaceOptions surface;  // object mesh, ghost mesh, pads (scene_object_layers.hpp)
@@ -46,6 +47,8 @@ struct ScenePanelState {
   SceneSurfaceOptions built_surface;  // the options the surfaces were built with
   bool camera_set = false;
   std::optional<CameraSettings> pending_camera;  // from a recipe, applied on the next frame
+  std::optional<bool> pending_edges;             // from a recipe, applied once the edge layer exists
+  bool built_by_height = false;                  // the contacts' colour mode the layers were built with
   SceneLayers layers;
 };
 
@@ -75,6 +78,7 @@ void rebuild_layers(ScenePanelState& s, const ViewerModel& model, bool wait_for_
   s.built_selection = model.selected_id();
   s.built_truth = model.ground_truth_revision();
   s.built_surface = s.layers.surface;
+  s.built_by_height = s.layers.colour_by_height;
   s.surfaces_complete =
       s.surfaces->rebuild(model, shown_hypothesis(model), s.layers.surface, wait_for_meshes);
   const geometry::Cloud none;
@@ -84,17 +88,27 @@ void rebuild_layers(ScenePanelState& s, const ViewerModel& model, bool wait_for_
       l->set_points(none, {}, {});
     return;
   }
-  // Contacts: older points coloured by acquisition step, this step's points apart (highlighted).
+  // Contacts: older points coloured by acquisition step (or by height over the cloud's z range), this
+  // step's points apart (highlighted).
   geometry::Cloud older, newest;
   std::vector<Rgb> older_colours;
   const double last = std::max(1, snap->steps - 1);
+  double z_low = 0.0, z_high = 0.0;
+  if (!snap->cumulative_cloud.empty()) z_low = z_high = snap->cumulative_cloud.front().z();
+  for (const auto& p : snap->cumulative_cloud) {
+    z_low = std::min(z_low, p.z());
+    z_high = std::max(z_high, p.z());
+  }
   for (std::size_t i = 0; i < snap->cumulative_cloud.size(); ++i) {
     const int acquired = i < snap->acquired_step.size() ? snap->acquired_step[i] : 0;
     if (acquired == snap->step) {
       newest.push_back(snap->cumulative_cloud[i]);
     } else {
       older.push_back(snap->cumulative_cloud[i]);
-      older_colours.push_back(viridis(acquired / last));
+      const double z = snap->cumulative_cloud[i].z();
+      older_colours.push_back(viridis(s.layers.colour_by_height
+                                          ? (z_high > z_low ? (z - z_low) / (z_high - z_low) : 0.0)
+                                          : acquired / last));
     }
   }
   s.contacts->set_points(older, older_colours, {});
@@ -162,43 +176,58 @@ void draw_residual_legend(ImVec2 corner, ImVec2 size, float range_mm) {
               label);
 }
 
+// Toolbar layout: an item goes on the current row when it fits, else it starts the next row, so that a
+// narrow panel keeps every toggle visible (nothing clipped at the right edge).
+void next_in_row(float width) {
+  const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+  if (ImGui::GetItemRectMax().x + ImGui::GetStyle().ItemSpacing.x + width <= right) ImGui::SameLine();
+}
+float checkbox_width(const char* label) {
+  return ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label).x;
+}
+float button_width(const char* label) {
+  return ImGui::CalcTextSize(label).x + 2.0f * ImGui::GetStyle().FramePadding.x;
+}
+void checkbox_in_row(const char* label, bool* value) {
+  next_in_row(checkbox_width(label));
+  ImGui::Checkbox(label, value);
+}
+
 void draw_toolbar(ScenePanelState& s) {
   SceneLayers& l = s.layers;
+  const float font = ImGui::GetFontSize();
   ImGui::Checkbox("contacts", &l.contacts);
-  ImGui::SameLine();
-  ImGui::Checkbox("this step", &l.current_step);
-  ImGui::SameLine();
-  ImGui::Checkbox("free space", &l.free_space);
+  next_in_row(font * 6);
+  ImGui::SetNextItemWidth(font * 6);
+  int colour_mode = l.colour_by_height ? 1 : 0;
+  if (ImGui::Combo("##colour", &colour_mode, "by step\0by height\0")) l.colour_by_height = colour_mode == 1;
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("contacts coloured (viridis) by acquisition step, or by height z (low dark)");
+  checkbox_in_row("this step", &l.current_step);
+  checkbox_in_row("free space", &l.free_space);
   if (l.free_space) {
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(ImGui::GetFontSize() * 5);
+    next_in_row(font * 5);
+    ImGui::SetNextItemWidth(font * 5);
     ImGui::SliderFloat("##opacity", &l.free_opacity, 0.05f, 1.0f, "opacity %.2f");
   }
-  ImGui::SameLine();
-  ImGui::Checkbox("hypothesis", &l.hypothesis);
-  ImGui::SameLine();
-  ImGui::Checkbox("ground truth", &l.ground_truth);
-  ImGui::Checkbox("points", &l.hypothesis_points);
-  ImGui::SameLine();
-  ImGui::Checkbox("mesh", &l.surface.mesh);
+  checkbox_in_row("hypothesis", &l.hypothesis);
+  checkbox_in_row("ground truth", &l.ground_truth);
+  checkbox_in_row("points", &l.hypothesis_points);
+  checkbox_in_row("mesh", &l.surface.mesh);
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip(
         "the hypothesis's object as a mesh, coloured by distance to the contacts (0 .. %.0f mm)",
         l.surface.residual_range_mm);
-  ImGui::SameLine();
-  ImGui::Checkbox("pads", &l.surface.pads);
-  ImGui::SameLine();
-  ImGui::Checkbox("pad images", &l.surface.pad_images);
-  ImGui::SameLine();
+  checkbox_in_row("pads", &l.surface.pads);
+  checkbox_in_row("pad images", &l.surface.pad_images);
+  next_in_row(button_width("reset"));
   if (ImGui::Button("reset")) s.view->reset_camera();
   const char* labels[3] = {"X", "Y", "Z"};
   for (int axis = 0; axis < 3; ++axis) {
-    ImGui::SameLine();
+    next_in_row(button_width(labels[axis]));
     if (ImGui::Button(labels[axis])) s.view->view_along(axis, ImGui::GetIO().KeyShift);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("look along +%s (shift: -%s)", labels[axis], labels[axis]);
   }
-  ImGui::SameLine();
-  ImGui::TextDisabled("drag: orbit, right drag: pan, wheel: zoom");
 }
 
 }  // namespace
@@ -206,16 +235,22 @@ void draw_toolbar(ScenePanelState& s) {
 void draw_scene_panel(PanelContext& ctx) {
   auto& s = ctx.ui.panel_state<ScenePanelState>("scene");
   if (!s.view) create_view(s);
+  if (s.pending_edges) s.edges->set_shown(*s.pending_edges);
+  s.pending_edges.reset();
   draw_toolbar(s);
-  ImGui::SameLine();
+  next_in_row(checkbox_width("edges"));
   s.edges->draw_toggle();
+  const char* hint = "drag: orbit, right drag: pan, wheel: zoom";
+  next_in_row(ImGui::CalcTextSize(hint).x);
+  ImGui::TextDisabled("%s", hint);
   s.edges->update(ctx.model, s.layers.point_size * ctx.ui.scale);
   s.regions->draw_toggle(ctx.model);
   s.regions->update(ctx.model, s.layers.point_size * ctx.ui.scale);
   if (s.built_for != ctx.model.current() || s.built_selection != ctx.model.selected_id() ||
       s.built_truth != ctx.model.ground_truth_revision() || !s.surfaces_complete ||
       s.built_surface.pad_images != s.layers.surface.pad_images ||
-      s.built_surface.residual_range_mm != s.layers.surface.residual_range_mm)
+      s.built_surface.residual_range_mm != s.layers.surface.residual_range_mm ||
+      s.built_by_height != s.layers.colour_by_height)
     rebuild_layers(s, ctx.model, ctx.ui.headless);
   apply_style(s, ctx.ui.scale);
   if (s.pending_camera) {
@@ -259,6 +294,8 @@ nlohmann::json save_scene_settings(PanelContext& ctx) {
                  {"free_space", l.free_space},
                  {"hypothesis", l.hypothesis},
                  {"ground_truth", l.ground_truth},
+                 {"colour_by", l.colour_by_height ? "height" : "step"},
+                 {"edges", s.edges ? s.edges->shown() : s.pending_edges.value_or(false)},
                  {"free_opacity", l.free_opacity},
                  {"point_size", l.point_size},
                  {"mesh", l.surface.mesh},
@@ -285,6 +322,14 @@ void load_scene_settings(PanelContext& ctx, const nlohmann::json& j) {
   flag("free_space", s.layers.free_space);
   flag("hypothesis", s.layers.hypothesis);
   flag("ground_truth", s.layers.ground_truth);
+  if (l.contains("colour_by") && l["colour_by"].is_string())
+    s.layers.colour_by_height = l["colour_by"] == "height";
+  if (l.contains("edges") && l["edges"].is_boolean()) {
+    if (s.edges)
+      s.edges->set_shown(l["edges"].get<bool>());
+    else
+      s.pending_edges = l["edges"].get<bool>();
+  }
   number("free_opacity", s.layers.free_opacity);
   number("point_size", s.layers.point_size);
   flag("mesh", s.layers.surface.mesh);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/sensor/sensor_model.hpp"
+#include "widgets/annotation_sections.hpp"
 #include "widgets/colormap.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/tactile_annotations.hpp"
@@ -177,7 +178,14 @@ nlohmann::json save_tactile_settings(PanelContext& ctx) {
                     {"cols", p.cols},
                     {"origin", {p.x, p.y}},
                     {"cell", p.cell}});
-  return {{"pads", pads}};  // what was drawn; nothing to restore (no load_settings)
+  // pads: what was drawn (not restored); edges, masking: the toggles in the panel's header.
+  return {{"pads", pads}, {"edges", tactile_edges_shown(ctx)}, {"masking", annotation_modes(ctx.ui).masking}};
+}
+
+void load_tactile_settings(PanelContext& ctx, const nlohmann::json& j) {
+  if (j.contains("edges") && j["edges"].is_boolean()) set_tactile_edges_shown(ctx, j["edges"].get<bool>());
+  if (j.contains("masking") && j["masking"].is_boolean())
+    annotation_modes(ctx.ui).masking = j["masking"].get<bool>();
 }
 
 }  // namespace haptoscope::widgets

@@ -91,6 +91,7 @@ void draw_timeline_panel(PanelContext& ctx) {
     ui.play_steps_per_second = speed;
   ImGui::SameLine();
   ImGui::Checkbox("loop", &ui.loop);
+  note_item("timeline.loop");
   ImGui::SameLine();
   const auto& summary = model.run_summary();
   if (model.engine_running()) {

@@ -20,6 +20,17 @@ namespace {
 constexpr int kKeyO = 'O';
 constexpr int kKeyE = 'E';
 
+// For figure recipes: the content area a panel is drawn into, and the window around it (ViewerUi).
+void note_drawn_content(ViewerUi& ui, const char* panel) {
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  ui.drawn_content[panel] = {std::max(0.0f, avail.x), std::max(0.0f, avail.y)};
+}
+
+void note_drawn_window(ViewerUi::DrawnWindow& drawn, const char* panel) {
+  const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+  drawn = {pos.x, pos.y, size.x, size.y, panel};
+}
+
 bool pressed(ImGuiKey key, bool repeat = true) {
   return ImGui::IsKeyPressed(ImGui::GetKeyIndex(key), repeat);
 }
@@ -160,6 +171,7 @@ FrameResult draw_viewer_frame(ViewerModel& model, ViewerUi& ui) {
       ImGui::Begin(p->title, nullptr,
                    ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                        ImGuiWindowFlags_NoSavedSettings);
+      note_drawn_content(ui, p->name);
       p->draw(ctx);
       ImGui::End();
     }
@@ -185,11 +197,24 @@ FrameResult draw_viewer_frame(ViewerModel& model, ViewerUi& ui) {
   }
   for (const auto& group : groups) {
     const PanelRect& r = group.front()->rect;
-    ImGui::SetNextWindowPos(ImVec2(r.x * work_w, menu_height + r.y * work_h), cond);
-    ImGui::SetNextWindowSize(ImVec2(r.w * work_w, r.h * work_h), cond);
+    const auto recorded =
+        ui.headless ? ui.recorded_windows.find(group.front()->name) : ui.recorded_windows.end();
+    if (recorded != ui.recorded_windows.end()) {  // a figure recipe of a GUI layout
+      const ViewerUi::DrawnWindow& w = recorded->second;
+      ImGui::SetNextWindowPos(ImVec2(w.x * ui.scale, w.y * ui.scale), cond);
+      ImGui::SetNextWindowSize(ImVec2(w.w * ui.scale, w.h * ui.scale), cond);
+    } else {
+      ImGui::SetNextWindowPos(ImVec2(r.x * work_w, menu_height + r.y * work_h), cond);
+      ImGui::SetNextWindowSize(ImVec2(r.w * work_w, r.h * work_h), cond);
+    }
+    ViewerUi::DrawnWindow& drawn = ui.drawn_windows[group.front()->name];
     if (group.size() == 1) {
       const PanelInfo& p = *group.front();
-      if (ImGui::Begin(p.title, &ui.open[p.name], ImGuiWindowFlags_NoCollapse)) p.draw(ctx);
+      if (ImGui::Begin(p.title, &ui.open[p.name], ImGuiWindowFlags_NoCollapse)) {
+        note_drawn_content(ui, p.name);
+        p.draw(ctx);
+      }
+      note_drawn_window(drawn, p.name);
       ImGui::End();
       continue;
     }
@@ -197,9 +222,12 @@ FrameResult draw_viewer_frame(ViewerModel& model, ViewerUi& ui) {
     if (ImGui::Begin(id.c_str(), nullptr, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar) &&
         ImGui::BeginTabBar("##tabs", ImGuiTabBarFlags_Reorderable)) {
       for (const PanelInfo* p : group) {
-        const bool prefer = (ui.headless || ui.reset_layout) && p->preferred && p->preferred(model);
+        bool prefer = (ui.headless || ui.reset_layout) && p->preferred && p->preferred(model);
+        if (recorded != ui.recorded_windows.end()) prefer = recorded->second.tab == p->name;
         if (ImGui::BeginTabItem(p->title, &ui.open[p->name], prefer ? ImGuiTabItemFlags_SetSelected : 0)) {
+          note_drawn_content(ui, p->name);
           p->draw(ctx);
+          note_drawn_window(drawn, p->name);
           ImGui::EndTabItem();
         }
       }

@@ -3,6 +3,7 @@
 // next to the ViewerModel. Each panel keeps its own state struct here, created on first use:
 //   auto& s = ui.panel_state<ScenePanelState>("scene");
 
+#include <array>
 #include <functional>
 #include <map>
 #include <memory>
@@ -35,6 +36,19 @@ struct ViewerUi {
   // File > Open recent and the open dialogs' recent lists; the provider loads it from
   // user_config_file("recent.json") (headless: not persisted).
   RecentFilesStore recent;
+
+  // What the last frame drew, for figure recipes (widgets/view_settings.hpp), in pixels at `scale`:
+  // each drawn panel's content area, and each window's place (key: the first panel of its slot) with
+  // the tab it showed.
+  struct DrawnWindow {
+    float x = 0, y = 0, w = 0, h = 0;
+    std::string tab;  // the panel shown (tabs), or the window's one panel
+  };
+  std::map<std::string, std::array<float, 2>> drawn_content;
+  std::map<std::string, DrawnWindow> drawn_windows;
+  // From a figure recipe (headless): the windows placed, and tabs shown, as in the GUI that exported it
+  // (pixels at scale 1), instead of the default layout.
+  std::map<std::string, DrawnWindow> recorded_windows;
 
   template <class T>
   T& panel_state(const std::string& name) {

@@ -2,7 +2,8 @@
 // loads its OpenGL entry points through GLEW's GLX path:
 // - glewInit: GLEW's GLX part fails without an X display (GLEW_ERROR_NO_GLX_DISPLAY) or reports GLX
 //   1.1 only; the GL part has succeeded by then, so both count as success.
-// - glXGetProcAddressARB: GLEW looks functions up through it; here they come from OSMesa.
+// - glXGetProcAddressARB: GLEW looks functions up through it; here they come from the headless
+//   provider (OSMesa, or EGL in haptoscope-render-egl: headless_context.hpp).
 // GL/osmesa.h stays out of this file (it clashes with GL/glew.h).
 #include <GL/glew.h>
 #include <dlfcn.h>
@@ -10,14 +11,14 @@
 extern "C" {
 
 using ProcAddress = void (*)();
-ProcAddress OSMesaGetProcAddress(const char* name);
+ProcAddress haptoscope_headless_proc_address(const char* name);  // headless_context.hpp
 
 ProcAddress glXGetProcAddressARB(const GLubyte* name) {
-  return OSMesaGetProcAddress(reinterpret_cast<const char*>(name));
+  return haptoscope_headless_proc_address(reinterpret_cast<const char*>(name));
 }
 
 ProcAddress glXGetProcAddress(const GLubyte* name) {
-  return OSMesaGetProcAddress(reinterpret_cast<const char*>(name));
+  return haptoscope_headless_proc_address(reinterpret_cast<const char*>(name));
 }
 
 GLenum glewInit() {

@@ -7,12 +7,13 @@
 #include <memory>
 
 #include "app/render/figure_output.hpp"
-#include "app/render/osmesa_context.hpp"
+#include "app/render/headless_context.hpp"
 #include "widgets/export_recipe.hpp"
 #include "widgets/imgui_renderer.hpp"
 #include "widgets/input_script.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/png_writer.hpp"
+#include "widgets/view_settings.hpp"
 #include "widgets/viewer_frame.hpp"
 #include "widgets/viewer_model.hpp"
 #include "widgets/viewer_ui.hpp"
@@ -77,7 +78,7 @@ Result<RenderOutcome> render_recipe(RenderRequest request) {
   if (recipe.output != "png" && recipe.panel != "plots")
     return Error{"render: ." + recipe.output + " figures are of the plots panel (--panel plots)"};
   const int width = recipe.width * recipe.scale, height = recipe.height * recipe.scale;
-  auto context = OsMesaContext::create(width, height);
+  auto context = create_headless_context(width, height);
   if (!context) return context.error();
   HeadlessGui gui(static_cast<float>(recipe.scale));
   if (Status s = widgets::init_gl_renderer(); !s) return s.error();
@@ -132,9 +133,7 @@ Result<RenderOutcome> render_recipe(RenderRequest request) {
       model->log().error(saved.error().message);
   };
   widgets::PanelContext ctx{*model, *ui};
-  for (const auto& p : widgets::panels())
-    if (p.load_settings && recipe.panel_settings.contains(p.name))
-      p.load_settings(ctx, recipe.panel_settings[p.name]);
+  widgets::load_view_settings(ctx, recipe.panel_settings);
 
   if (!request.input_script.empty()) {  // scripted input (tests of interactive panels), then kFrames
     auto actions = widgets::load_input_script(request.input_script);
@@ -150,6 +149,9 @@ Result<RenderOutcome> render_recipe(RenderRequest request) {
   }
   for (int frame = 0; frame < kFrames; ++frame) {
     widgets::begin_imgui_frame();
+    // No window focused (a focused window's title bar is lit): a window figure does not depend on
+    // which panel the viewer's user clicked last.
+    if (recipe.panel == "window") ImGui::SetWindowFocus(nullptr);
     (void)widgets::draw_viewer_frame(*model, *ui);
     widgets::end_imgui_frame(width, height);
   }
@@ -175,10 +177,7 @@ Result<RenderOutcome> render_recipe(RenderRequest request) {
     recipe.params = model->params();
     recipe.session_hash = widgets::session_content_hash(*model->session());
     recipe.database_hash = model->database()->info.content_hash;
-    recipe.panel_settings = nlohmann::json::object();
-    for (const auto& p : widgets::panels())
-      if (p.save_settings && (recipe.panel == "window" || recipe.panel == p.name))
-        recipe.panel_settings[p.name] = p.save_settings(ctx);
+    recipe.panel_settings = widgets::save_view_settings(ctx, recipe.panel);
     outcome.recipe_path = widgets::recipe_path_for(png_path);
     if (Status s = widgets::save_recipe(recipe, outcome.recipe_path); !s) return s.error();
   }

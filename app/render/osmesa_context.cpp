@@ -37,4 +37,14 @@ OsMesaContext::~OsMesaContext() {
   if (context_) OSMesaDestroyContext(static_cast<OSMesaContext>(context_));
 }
 
+Result<std::unique_ptr<HeadlessContext>> create_headless_context(int width, int height) {
+  auto context = OsMesaContext::create(width, height);
+  if (!context) return context.error();
+  return std::unique_ptr<HeadlessContext>(std::move(*context));
+}
+
+const char* headless_provider() { return "osmesa"; }
+
 }  // namespace haptoscope::app
+
+extern "C" void (*haptoscope_headless_proc_address(const char* name))() { return OSMesaGetProcAddress(name); }

@@ -5,14 +5,15 @@
 #include <memory>
 #include <vector>
 
+#include "app/render/headless_context.hpp"
 #include "core/common/result.hpp"
 
 namespace haptoscope::app {
 
-class OsMesaContext {
+class OsMesaContext : public HeadlessContext {
  public:
   [[nodiscard]] static Result<std::unique_ptr<OsMesaContext>> create(int width, int height);
-  ~OsMesaContext();
+  ~OsMesaContext() override;
   OsMesaContext(const OsMesaContext&) = delete;
   OsMesaContext& operator=(const OsMesaContext&) = delete;
   [[nodiscard]] int width() const { return width_; }

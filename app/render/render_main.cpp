@@ -4,13 +4,19 @@
 //          [--params FILE.json] [--set name=value]... [--select ID] --out FILE.png
 //   figure RECIPE.json [--out FILE.png]
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "app/cli_args.hpp"
 #include "app/render/figure_output.hpp"
+#include "app/render/headless_context.hpp"
 #include "app/render/headless_renderer.hpp"
 #include "core/parts/part_params.hpp"
 #include "widgets/panel.hpp"
@@ -37,6 +43,7 @@ const std::vector<FlagSpec> kRenderFlags = {
      "FILE.png: the image; its recipe is written to FILE.json (required). --panel plots also takes "
      "FILE.pdf or FILE.eps (vector charts, their data in FILE.csv beside) or FILE.csv (the data alone)"},
     {"input", true, "SCRIPT.json: input actions played before the image is taken (widgets/input_script.hpp)"},
+    {"gl", true, "osmesa|egl: the headless GL provider (default osmesa, or $HAPTOSCOPE_GL); same images"},
     {"help", false, "this text"},
 };
 constexpr const char* kRenderSynopsis =
@@ -46,6 +53,7 @@ constexpr const char* kRenderSynopsis =
 const std::vector<FlagSpec> kFigureFlags = {
     {"out", true,
      "FILE.png|.pdf|.eps|.csv: where to write (default: the recipe's path with its output's extension)"},
+    {"gl", true, "osmesa|egl: the headless GL provider (default osmesa, or $HAPTOSCOPE_GL); same images"},
     {"help", false, "this text"},
 };
 constexpr const char* kFigureSynopsis = "haptoscope figure RECIPE.json [--out FILE.png]";
@@ -197,8 +205,45 @@ int run_figure(const std::vector<std::string>& args) {
 
 }  // namespace
 
+// --gl NAME (or $HAPTOSCOPE_GL): the other provider is the executable next to this one
+// (haptoscope-render: OSMesa, haptoscope-render-egl: EGL); run it with the same arguments. Returns
+// the exit code of a failure; on success execv does not return.
+int run_other_provider(const std::string& gl, const std::vector<std::string>& args) {
+  if (gl != "osmesa" && gl != "egl") {
+    std::fprintf(stderr, "haptoscope: --gl: expected osmesa or egl, got \"%s\"\n", gl.c_str());
+    return 2;
+  }
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const auto other = self.parent_path() / (gl == "egl" ? "haptoscope-render-egl" : "haptoscope-render");
+  std::vector<std::string> argv_strings = {other.string()};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_strings) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ::setenv("HAPTOSCOPE_GL", gl.c_str(), 1);
+  ::execv(other.c_str(), argv.data());
+  std::fprintf(stderr, "haptoscope: --gl %s: cannot run %s (%s)\n", gl.c_str(), other.c_str(),
+               std::strerror(errno));
+  return 2;
+}
+
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  std::string gl = std::getenv("HAPTOSCOPE_GL") ? std::getenv("HAPTOSCOPE_GL") : "";
+  for (std::size_t i = 0; i < args.size(); ++i) {  // --gl NAME / --gl=NAME, taken out of the arguments
+    if (args[i] == "--gl" && i + 1 < args.size()) {
+      gl = args[i + 1];
+      args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
+      break;
+    }
+    if (args[i].rfind("--gl=", 0) == 0) {
+      gl = args[i].substr(5);
+      args.erase(args.begin() + static_cast<long>(i));
+      break;
+    }
+  }
+  if (!gl.empty() && gl != haptoscope::app::headless_provider()) return run_other_provider(gl, args);
   if (args.empty()) {
     std::fprintf(stderr, "usage: haptoscope-render render|figure ARGS (see haptoscope render --help)\n");
     return 2;
