@@ -289,11 +289,12 @@ int main(int argc, char** argv) {
     changed.num_triplets += 1;
     warm->model.set_params(changed);
     std::vector<double> rerun, rerun_new_step;  // all frames; the frames that showed a new step
+    std::shared_ptr<const engine::StepResult> shown;
     while (warm->model.engine_running() && rerun.size() < 5000) {
       if (warm->model.published() > 0) warm->model.set_step(warm->model.published() - 1);
-      const auto before = warm->model.current();
       rerun.push_back(warm->frame());
-      if (warm->model.current() != before) rerun_new_step.push_back(rerun.back());
+      if (warm->model.current() != shown) rerun_new_step.push_back(rerun.back());
+      shown = warm->model.current();
     }
     print_times("engine re-running, view follows the newest step", rerun);
     print_times("  of which the frames showing a new step (3-D rebuilt)", rerun_new_step);

@@ -2,6 +2,7 @@
 
 #include <vtkActor.h>
 #include <vtkCellArray.h>
+#include <vtkIdTypeArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -10,6 +11,8 @@
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkUnsignedCharArray.h>
+
+#include <cstdint>
 
 namespace haptoscope::widgets {
 
@@ -34,22 +37,39 @@ PointLayer::~PointLayer() { impl_->renderer->RemoveActor(impl_->actor); }
 
 void PointLayer::set_points(const geometry::Cloud& points, const std::vector<Rgb>& colours, Rgb uniform,
                             const geometry::Pose& T) {
+  const auto n = static_cast<vtkIdType>(points.size());
   vtkNew<vtkPoints> pts;
   pts->SetDataTypeToDouble();
-  pts->SetNumberOfPoints(static_cast<vtkIdType>(points.size()));
-  vtkNew<vtkCellArray> verts;
+  pts->SetNumberOfPoints(n);
   vtkNew<vtkUnsignedCharArray> rgb;
   rgb->SetNumberOfComponents(3);
   rgb->SetName("colour");
-  rgb->SetNumberOfTuples(static_cast<vtkIdType>(points.size()));
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3d p = T * points[i];
-    const auto id = static_cast<vtkIdType>(i);
-    pts->SetPoint(id, p.x(), p.y(), p.z());
-    verts->InsertNextCell(1, &id);
-    const Rgb& c = i < colours.size() ? colours[i] : uniform;
-    rgb->SetTypedTuple(id, c.data());
+  rgb->SetNumberOfTuples(n);
+  // One vertex cell per point (offsets 0..n, connectivity 0..n-1), filled in place.
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfValues(n + 1);
+  connectivity->SetNumberOfValues(n);
+  double* xyz = static_cast<double*>(pts->GetVoidPointer(0));
+  std::uint8_t* c = rgb->GetPointer(0);
+  vtkIdType* offset = offsets->GetPointer(0);
+  vtkIdType* id = connectivity->GetPointer(0);
+  const bool identity = T.matrix().isIdentity(0.0);
+  for (vtkIdType i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Eigen::Vector3d p = identity ? points[k] : T * points[k];
+    xyz[3 * i] = p.x();
+    xyz[3 * i + 1] = p.y();
+    xyz[3 * i + 2] = p.z();
+    const Rgb& colour = k < colours.size() ? colours[k] : uniform;
+    c[3 * i] = colour[0];
+    c[3 * i + 1] = colour[1];
+    c[3 * i + 2] = colour[2];
+    offset[i] = i;
+    id[i] = i;
   }
+  offset[n] = n;
+  vtkNew<vtkCellArray> verts;
+  verts->SetData(offsets, connectivity);
   impl_->data->SetPoints(pts);
   impl_->data->SetVerts(verts);
   impl_->data->GetPointData()->SetScalars(rgb);

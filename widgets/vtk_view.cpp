@@ -2,11 +2,19 @@
 
 #include <GL/glew.h>
 #include <imgui.h>
+#include <vtkActor.h>
+#include <vtkActorCollection.h>
 #include <vtkCamera.h>
+#include <vtkDataObject.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkLight.h>
+#include <vtkLightCollection.h>
+#include <vtkMapper.h>
 #include <vtkNew.h>
 #include <vtkOpenGLFramebufferObject.h>
+#include <vtkProperty.h>
 #include <vtkRenderer.h>
+#include <vtkTexture.h>
 #include <vtkTextureObject.h>
 
 #include <algorithm>
@@ -53,20 +61,66 @@ struct VtkView::Impl {
     window->AddRenderer(renderer);
   }
 
-  // Renders and returns the colour texture of the render framebuffer (0 on failure).
+  unsigned int texture = 0;   // the colour texture of the last render (kept until the content changes)
+  vtkMTimeType rendered = 0;  // content_time() right after that render
+  std::uint64_t rendered_props = 0;
+  std::uint64_t renders = 0;
+
+  // The newest modification time of everything the image depends on: the window (size), the
+  // renderer (background, props added or removed), its camera and lights, and per actor its own
+  // state (visibility, pose), property (point size, opacity, lighting), texture, mapper and the
+  // mapper's input data (points, colours, cells: the layers call Modified() on it). Every
+  // Modified() stamps a newer global time, so a larger maximum means something changed.
+  vtkMTimeType content_time() {
+    vtkMTimeType t = std::max(window->GetMTime(), renderer->GetMTime());
+    t = std::max(t, renderer->GetActiveCamera()->GetMTime());
+    vtkLightCollection* lights = renderer->GetLights();
+    lights->InitTraversal();
+    while (vtkLight* light = lights->GetNextItem()) t = std::max(t, light->GetMTime());
+    vtkActorCollection* actors = renderer->GetActors();
+    actors->InitTraversal();
+    while (vtkActor* actor = actors->GetNextActor()) {
+      t = std::max(t, actor->GetMTime());
+      if (vtkProperty* p = actor->GetProperty()) t = std::max(t, p->GetMTime());
+      if (vtkTexture* tex = actor->GetTexture()) t = std::max(t, tex->GetMTime());
+      if (vtkMapper* m = actor->GetMapper()) {
+        t = std::max(t, m->GetMTime());
+        if (m->GetNumberOfInputPorts() > 0 && m->GetNumberOfInputConnections(0) > 0)
+          if (vtkDataObject* d = m->GetInputDataObject(0, 0)) t = std::max(t, d->GetMTime());
+      }
+    }
+    return t;
+  }
+  // Which props the renderer holds (added or removed ones change it).
+  std::uint64_t props_key() {
+    std::uint64_t key = static_cast<std::uint64_t>(renderer->GetViewProps()->GetNumberOfItems());
+    vtkActorCollection* actors = renderer->GetActors();
+    actors->InitTraversal();
+    while (vtkActor* actor = actors->GetNextActor())
+      key = key * 1000003u ^ static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(actor));
+    return key;
+  }
+
+  // Returns the colour texture of the render framebuffer (0 on failure): rendered again only when
+  // the size or the content changed since the last render, else the last image.
   unsigned int render(int w, int h) {
     if (w != width || h != height) {
       window->SetSize(w, h);
       width = w;
       height = h;
     }
+    const std::uint64_t props = props_key();
+    if (texture != 0 && content_time() == rendered && props == rendered_props) return texture;
     renderer->ResetCameraClippingRange();
     window->Render();
+    ++renders;
     vtkOpenGLFramebufferObject* fbo = window->GetRenderFramebuffer();
-    if (!fbo) return 0;
-    vtkTextureObject* texture = fbo->GetColorAttachmentAsTextureObject(0);
+    vtkTextureObject* tex = fbo ? fbo->GetColorAttachmentAsTextureObject(0) : nullptr;
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    return texture ? texture->GetHandle() : 0;
+    texture = tex ? tex->GetHandle() : 0;
+    rendered = content_time();  // after the render: it updates the clipping range and the lights
+    rendered_props = props;
+    return texture;
   }
 };
 
@@ -75,6 +129,8 @@ VtkView::VtkView() : impl_(std::make_unique<Impl>()) {}
 VtkView::~VtkView() { impl_->window->Finalize(); }
 
 vtkRenderer* VtkView::renderer() { return impl_->renderer; }
+
+std::uint64_t VtkView::renders() const { return impl_->renders; }
 
 void VtkView::show(float width, float height) {
   const ImGuiIO& io = ImGui::GetIO();

@@ -3,8 +3,11 @@
 // vtkGenericOpenGLRenderWindow on the provider's current context renders into its own offscreen
 // framebuffer (no blit, no multisampling); an invisible button over the image takes the mouse
 // (left drag orbits, right/middle drag pans, wheel zooms) so that dragging does not move the window.
+// The view renders again only when what it shows changed (camera, size, props, their properties or
+// data: VTK modification times); otherwise the last image is drawn again.
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -42,6 +45,8 @@ class VtkView {
   [[nodiscard]] CameraSettings camera() const;
   void set_camera(const CameraSettings& camera);
   [[nodiscard]] const ViewRect& last_rect() const { return rect_; }
+  [[nodiscard]] std::uint64_t renders()
+      const;  // VTK renders so far (frames that reused the image do not count)
 
  private:
   struct Impl;
