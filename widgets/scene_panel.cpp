@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "widgets/ground_truth_gizmo.hpp"
+#include "widgets/input_script.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/parts_scene_layer.hpp"
 #include "widgets/point_layer.hpp"
@@ -205,6 +206,7 @@ void draw_toolbar(ScenePanelState& s) {
     ImGui::SetTooltip("contacts coloured (viridis) by acquisition step, or by height z (low dark)");
   checkbox_in_row("this step", &l.current_step);
   checkbox_in_row("free space", &l.free_space);
+  note_item("scene.layer.free_space");  // scripted input (tests)
   if (l.free_space) {
     next_in_row(font * 5);
     ImGui::SetNextItemWidth(font * 5);
@@ -226,6 +228,7 @@ void draw_toolbar(ScenePanelState& s) {
   for (int axis = 0; axis < 3; ++axis) {
     next_in_row(button_width(labels[axis]));
     if (ImGui::Button(labels[axis])) s.view->view_along(axis, ImGui::GetIO().KeyShift);
+    note_item(std::string("scene.view.") + static_cast<char>('x' + axis));
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("look along +%s (shift: -%s)", labels[axis], labels[axis]);
   }
 }
