@@ -55,7 +55,7 @@ TEST(ViewerRobustness, TinySizesRenderEveryPanel) {
     if (!name.empty()) panels.push_back(name);
   }
   ASSERT_GT(panels.size(), 8u) << help.output;
-  for (const std::string& size : {"16x16", "50x40"})
+  for (const std::string size : {"16x16", "50x40"})
     for (const std::string& panel : panels) {
       if (size == "16x16" && panel != "window") continue;  // the whole viewer at 16x16, every panel at 50x40
       const fs::path out = scratch / (panel + "_" + size + ".png");
