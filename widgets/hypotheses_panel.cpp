@@ -23,7 +23,8 @@ namespace {
 
 struct HypothesesPanelState {
   int k = 10;
-  LineageViewState lineage;  // the river under the table
+  nlohmann::json shown_rows = nlohmann::json::array();  // the table's last frame, for the recipe
+  LineageViewState lineage;                             // the river under the table
 };
 
 // Pose error (METHOD.md §11, unbounded) of a hypothesis of the true object; < 0 when not applicable.
@@ -106,6 +107,7 @@ void draw_hypotheses_panel(PanelContext& ctx) {
   ImGui::TableHeadersRow();
   const std::size_t rows = std::min<std::size_t>(snap->hypotheses.size(), static_cast<std::size_t>(state.k));
   const std::int64_t truth_rank = metrics ? metrics->true_rank : -1;
+  state.shown_rows = nlohmann::json::array();
   for (std::size_t i = 0; i < rows; ++i) {
     const auto& tracked = snap->hypotheses[i];
     const auto& h = tracked.hypothesis;
@@ -145,6 +147,9 @@ void draw_hypotheses_panel(PanelContext& ctx) {
     ImGui::Text("%.2f", Eigen::AngleAxisd(correction.rotation()).angle() * 180.0 / M_PI);
     ImGui::TableNextColumn();
     const double error = pose_error_mm(ctx.model, h, snap->step);
+    state.shown_rows.push_back({{"rank", i + 1},
+                                {"object", i < snap->object_names.size() ? snap->object_names[i] : ""},
+                                {"pose_error_mm", error >= 0 ? nlohmann::json(error) : nlohmann::json()}});
     if (error >= 0)
       ImGui::Text("%.1f", error);
     else
@@ -165,7 +170,9 @@ void draw_hypotheses_panel(PanelContext& ctx) {
 }
 
 nlohmann::json save_hypotheses_settings(PanelContext& ctx) {
-  return {{"k", ctx.ui.panel_state<HypothesesPanelState>("hypotheses").k}};
+  const auto& state = ctx.ui.panel_state<HypothesesPanelState>("hypotheses");
+  // "rows": what the table showed (rank, object, pose error in mm or null); not read back.
+  return {{"k", state.k}, {"rows", state.shown_rows}};
 }
 
 void load_hypotheses_settings(PanelContext& ctx, const nlohmann::json& j) {
