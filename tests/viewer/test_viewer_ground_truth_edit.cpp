@@ -63,13 +63,10 @@ nlohmann::json table_rows(const fs::path& scratch, const std::string& name, cons
   return read_json(scratch / (name + ".json"))["panel_settings"]["hypotheses"]["rows"];
 }
 
-// DISABLED_ until the Hypotheses panel's figure settings land (save_hypotheses_settings, another
-// helper's work in progress when this was written) with the "rows" the table showed, which this test
-// reads. Session 4 ran the same steps by hand with a build of the working tree (box session, step 1,
-// +2 cm along x): the ghost moved right by the projected shift, the true object's rows went
-// 47.97/20.63/36.93/45.10 mm -> 49.48/20.54/41.16/48.20 mm, and Ctrl+Z brought back 47.97/20.63/36.93/45.10.
-// The test was compiled (-fsyntax-only) but not run: the session's build of test_viewer did not finish.
-TEST(ViewerGroundTruthEdit, DISABLED_TheGhostThePoseErrorsAndThePlotsFollowTheEditedGroundTruth) {
+// Checked by hand too (box session, step 1, +2 cm along x): the ghost moved right by the projected
+// shift, the true object's rows went 47.97/20.63/36.93/45.10 mm -> 49.48/20.54/41.16/48.20 mm, and
+// Ctrl+Z brought back 47.97/20.63/36.93/45.10.
+TEST(ViewerGroundTruthEdit, TheGhostThePoseErrorsAndThePlotsFollowTheEditedGroundTruth) {
   const fs::path scratch = scratch_dir();
   const fs::path session_path = scratch / "box.hsession";
   auto session = session::read_session(session_path.string());

@@ -74,10 +74,12 @@ Eigen::Vector3d half_extent(const std::string& object) {  // the meshes of viewe
 }
 
 // The scene at `step` with only the layers given on (every other layer off), rendered via a recipe.
+// The panel is tall enough that the toolbar (which wraps in narrow panels) leaves the object large
+// on screen: at 5 px points a small silhouette would be filled by the points alone.
 cv::Mat render_scene_layers(const fs::path& scratch, int step, const nlohmann::json& on,
                             nlohmann::json& recipe) {
   auto r = render(session_args(scratch) + " --step " + std::to_string(step) +
-                  " --panel scene --size 480x400 --out " + (scratch / "first.png").string());
+                  " --panel scene --size 560x640 --out " + (scratch / "first.png").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   recipe = read_json(scratch / "first.json");
   auto& layers = recipe["panel_settings"]["scene"]["layers"];

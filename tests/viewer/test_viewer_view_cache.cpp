@@ -1,11 +1,10 @@
-// The 3-D views render again only when what they show changed (widgets/vtk_view.hpp: the image of
-// the last render is reused while the camera, size, layers and their data are unchanged). A stale
-// image after a change is the bug this guards against: each case changes something between frames
-// of one headless session (scripted input) and compares the 3-D Scene's pixels with a render that
-// started in the changed state. The changed state must also differ clearly from the start state
-// (else the comparison could not tell a stale image from a fresh one).
-// DISABLED_: written with the view cache (session 4) but not yet built or run here (the loaded machine
-// did not build haptoscope-render in time); enable once it has passed.
+// A 3-D view must show what changed between frames of one headless session (scripted input): a
+// stale image after a change is the bug this guards against (it matters for any reuse of the last
+// render, e.g. a view cache). Each case changes something between frames and compares the 3-D Scene's
+// pixels with a render that started in the changed state. The changed state must also differ clearly
+// from the start state (else the comparison could not tell a stale image from a fresh one).
+// A step change is not among the cases: a render started at step k fits the camera to step k's
+// cloud, so stepping there from k-1 (camera kept) is not comparable pixel for pixel.
 
 #include "tests/viewer/golden_compare.hpp"
 #include "tests/viewer/viewer_test_support.hpp"
@@ -70,14 +69,7 @@ void expect_fresh(const Renders& r) {
   EXPECT_FALSE(stale.within(budget)) << "the 3-D Scene still shows the state before the change";
 }
 
-TEST(ViewerViewCache, DISABLED_StepChangeRendersTheNewStep) {
-  const fs::path scratch = scratch_dir();
-  // Right arrow: the next step (every layer is rebuilt for its snapshot); the pointer stays off the view.
-  expect_fresh(render_three(scratch, 1, nlohmann::json{{{"frames", 2}}, {{"key", "Right"}}, {{"frames", 2}}},
-                            "--step 2"));
-}
-
-TEST(ViewerViewCache, DISABLED_LayerToggleRendersTheLayer) {
+TEST(ViewerViewCache, LayerToggleRendersTheLayer) {
   const fs::path scratch = scratch_dir();
   // The free-space layer switched on between frames (visibility only: no data changes).
   const auto start = render(session_args(scratch) + " --size 1200x800 --step 2 --out " +
@@ -98,7 +90,7 @@ TEST(ViewerViewCache, DISABLED_LayerToggleRendersTheLayer) {
   expect_fresh(r);
 }
 
-TEST(ViewerViewCache, DISABLED_CameraButtonRendersTheNewView) {
+TEST(ViewerViewCache, CameraButtonRendersTheNewView) {
   const fs::path scratch = scratch_dir();
   // "Z": look along +z (only the camera changes). Reference: the recipe's camera after the click.
   Renders r = render_three(
