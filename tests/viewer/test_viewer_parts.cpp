@@ -26,36 +26,23 @@ constexpr double kCubeHalf = 0.03;
 
 // data: parts.hdb (a cube and a slab, with parts) and loop.hsession, made once per renderer build.
 const fs::path& parts_dir() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::path(HAPTOSCOPE_BINARY_DIR) / "tests" / "viewer_parts_data";
-    fs::create_directories(d);
-    const int lock = ::open((d / "lock").c_str(), O_CREAT | O_RDWR, 0644);
-    ::flock(lock, LOCK_EX);
-    const std::string stamp =
-        std::to_string(fs::last_write_time(HAPTOSCOPE_RENDER_EXE).time_since_epoch().count());
-    std::string ready;
-    if (std::ifstream in(d / "ready"); in) std::getline(in, ready);
-    if (ready != stamp) {
-      fs::remove(d / "loop.hsession");
-      fs::remove(d / "parts.hdb");
-      fs::create_directories(d / "meshes");
-      write_box_obj(d / "meshes" / "cube.obj", kCubeHalf, kCubeHalf, kCubeHalf);
-      write_box_obj(d / "meshes" / "slab.obj", 0.04, 0.035, 0.006);
-      const std::string exe = HAPTOSCOPE_EXE;
-      auto db = run_command(exe + " db build " + (d / "meshes").string() + " --quiet --parts --out " +
-                            (d / "parts.hdb").string());
-      EXPECT_EQ(db.exit_code, 0) << db.output;
-      auto rec = run_command(exe + " record --mesh " + (d / "meshes" / "cube.obj").string() +
-                             " --preset ground --strategy edge-following --steps " + std::to_string(kSteps) +
-                             " --seed 3 --pose 0.01,-0.02,0.015,0.3,0.2,0.1 --quiet --force --db " +
-                             (d / "parts.hdb").string() + " --out " + (d / "loop.hsession").string());
-      EXPECT_EQ(rec.exit_code, 0) << rec.output;
-      if (db.exit_code == 0 && rec.exit_code == 0) std::ofstream(d / "ready") << stamp << "\n";
-    }
-    ::flock(lock, LOCK_UN);
-    ::close(lock);
-    return d;
-  }();
+  static const fs::path dir = renderer_stamped_data("viewer_parts_data", [](const fs::path& d) {
+    fs::remove(d / "loop.hsession");
+    fs::remove(d / "parts.hdb");
+    fs::create_directories(d / "meshes");
+    write_box_obj(d / "meshes" / "cube.obj", kCubeHalf, kCubeHalf, kCubeHalf);
+    write_box_obj(d / "meshes" / "slab.obj", 0.04, 0.035, 0.006);
+    const std::string exe = HAPTOSCOPE_EXE;
+    auto db = run_command(exe + " db build " + (d / "meshes").string() + " --quiet --parts --out " +
+                          (d / "parts.hdb").string());
+    EXPECT_EQ(db.exit_code, 0) << db.output;
+    auto rec = run_command(exe + " record --mesh " + (d / "meshes" / "cube.obj").string() +
+                           " --preset ground --strategy edge-following --steps " + std::to_string(kSteps) +
+                           " --seed 3 --pose 0.01,-0.02,0.015,0.3,0.2,0.1 --quiet --force --db " +
+                           (d / "parts.hdb").string() + " --out " + (d / "loop.hsession").string());
+    EXPECT_EQ(rec.exit_code, 0) << rec.output;
+    return db.exit_code == 0 && rec.exit_code == 0;
+  });
   return dir;
 }
 

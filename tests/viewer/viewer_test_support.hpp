@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -59,44 +60,48 @@ inline void write_box_obj(const fs::path& p, double hx, double hy, double hz) {
   obj << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
 }
 
+// A folder of test data under the build tree, made by `make` (true on success) once per renderer build:
+// made again when the renderer was rebuilt (parameters, methods or the format may have changed);
+// concurrent test processes wait on a lock file.
+inline fs::path renderer_stamped_data(const std::string& name,
+                                      const std::function<bool(const fs::path&)>& make) {
+  const fs::path d = fs::path(HAPTOSCOPE_BINARY_DIR) / "tests" / name;
+  fs::create_directories(d);
+  const int lock = ::open((d / "lock").c_str(), O_CREAT | O_RDWR, 0644);
+  ::flock(lock, LOCK_EX);
+  const std::string stamp =
+      std::to_string(fs::last_write_time(HAPTOSCOPE_RENDER_EXE).time_since_epoch().count());
+  std::string ready;
+  if (std::ifstream in(d / "ready"); in) std::getline(in, ready);
+  if (ready != stamp && make(d)) std::ofstream(d / "ready") << stamp << "\n";
+  ::flock(lock, LOCK_UN);
+  ::close(lock);
+  return d;
+}
+
 // The shared data: data_dir()/box.hsession (results stored) and data_dir()/objects.hdb.
 inline const fs::path& data_dir() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::path(HAPTOSCOPE_BINARY_DIR) / "tests" / "viewer_data";
-    fs::create_directories(d);
-    const int lock = ::open((d / "lock").c_str(), O_CREAT | O_RDWR, 0644);
-    ::flock(lock, LOCK_EX);
-    // Made again when the renderer was rebuilt (parameters, methods or the format may have changed).
-    const std::string stamp =
-        std::to_string(fs::last_write_time(HAPTOSCOPE_RENDER_EXE).time_since_epoch().count());
-    std::string ready;
-    if (std::ifstream in(d / "ready"); in) std::getline(in, ready);
-    if (ready != stamp) {
-      fs::remove(d / "box.hsession");
-      fs::remove(d / "objects.hdb");
-      fs::create_directories(d / "meshes");
-      write_box_obj(d / "meshes" / "box.obj", 0.03, 0.02, 0.015);
-      write_box_obj(d / "meshes" / "slab.obj", 0.04, 0.04, 0.005);
-      const std::string exe = HAPTOSCOPE_EXE;
-      auto rec = run_command(
-          exe + " record --mesh " + (d / "meshes" / "box.obj").string() +
-          " --preset ground --steps 4 --seed 7 --pose 0.01,0.005,0,0,0,0.4 --quiet --force --out " +
-          (d / "box.hsession").string());
-      EXPECT_EQ(rec.exit_code, 0) << rec.output;
-      auto db = run_command(exe + " db build " + (d / "meshes").string() + " --out " +
-                            (d / "objects.hdb").string());
-      EXPECT_EQ(db.exit_code, 0) << db.output;
-      // One render runs the recognition and stores its results in the session (the cache).
-      auto first = render((d / "box.hsession").string() + " --db " + (d / "objects.hdb").string() +
-                          " --step 0 --panel scene --size 64x64 --out " + (d / "warmup.png").string());
-      EXPECT_EQ(first.exit_code, 0) << first.output;
-      if (rec.exit_code == 0 && db.exit_code == 0 && first.exit_code == 0)
-        std::ofstream(d / "ready") << stamp << "\n";
-    }
-    ::flock(lock, LOCK_UN);
-    ::close(lock);
-    return d;
-  }();
+  static const fs::path dir = renderer_stamped_data("viewer_data", [](const fs::path& d) {
+    fs::remove(d / "box.hsession");
+    fs::remove(d / "objects.hdb");
+    fs::create_directories(d / "meshes");
+    write_box_obj(d / "meshes" / "box.obj", 0.03, 0.02, 0.015);
+    write_box_obj(d / "meshes" / "slab.obj", 0.04, 0.04, 0.005);
+    const std::string exe = HAPTOSCOPE_EXE;
+    auto rec =
+        run_command(exe + " record --mesh " + (d / "meshes" / "box.obj").string() +
+                    " --preset ground --steps 4 --seed 7 --pose 0.01,0.005,0,0,0,0.4 --quiet --force --out " +
+                    (d / "box.hsession").string());
+    EXPECT_EQ(rec.exit_code, 0) << rec.output;
+    auto db =
+        run_command(exe + " db build " + (d / "meshes").string() + " --out " + (d / "objects.hdb").string());
+    EXPECT_EQ(db.exit_code, 0) << db.output;
+    // One render runs the recognition and stores its results in the session (the cache).
+    auto first = render((d / "box.hsession").string() + " --db " + (d / "objects.hdb").string() +
+                        " --step 0 --panel scene --size 64x64 --out " + (d / "warmup.png").string());
+    EXPECT_EQ(first.exit_code, 0) << first.output;
+    return rec.exit_code == 0 && db.exit_code == 0 && first.exit_code == 0;
+  });
   return dir;
 }
 
