@@ -61,6 +61,11 @@ int run_run_parts(const std::vector<std::string>& args) {
   if (!db_path) return fail("run: --db DB is required");
   ParsedArgs without_method = *parsed;
   without_method.flags.erase("method");
+  if (auto it = without_method.flags.find("set"); it != without_method.flags.end()) {
+    // The parts' own names (part_*, parts::set_parts_param) are not recognition parameters.
+    std::erase_if(it->second, [](const std::string& a) { return a.rfind("part_", 0) == 0; });
+    if (it->second.empty()) without_method.flags.erase(it);
+  }
   auto recognition = recognition_args_from(without_method);
   if (!recognition) return fail(recognition.error().message);
   parts::PartsParams params;
@@ -72,8 +77,7 @@ int run_run_parts(const std::vector<std::string>& args) {
       if (parsed->has("no-free-space")) params.filter.use_free_space = false;
       if (parsed->has("set"))
         for (const std::string& a : parsed->flags.at("set"))
-          if (Status s = recognition::set_param(params.filter, a); !s)
-            return fail("--set: " + s.error().message);
+          if (Status s = parts::set_parts_param(params, a); !s) return fail("--set: " + s.error().message);
     }
   }
   auto output = run_output_args_from(*parsed);

@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   if (!part_db) return std::fprintf(stderr, "%s\n", part_db.error().message.c_str()), 1;
   parts::PartsParams params;
   for (const std::string& s : sets)
-    if (Status st = recognition::set_param(params.filter, s); !st)
+    if (Status st = parts::set_parts_param(params, s); !st)
       return std::fprintf(stderr, "--set %s: %s\n", s.c_str(), st.error().message.c_str()), 2;
   std::printf("database %s: %zu objects, %zu parts; filter N=%d R=%d W=%d np=%d\n", db_path.c_str(),
               db->objects.size(), part_db->size(), params.filter.num_triplets,

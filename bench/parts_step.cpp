@@ -6,7 +6,10 @@
 // the same session's PC_cum / PC_free and database, i.e. what one step of the method without parts
 // costs here; the ratio is parts / BRICPSF (< 1: the parts step is cheaper).
 //
-//   bench_parts_step --db DB --session FILE [--seed S]
+// Also printed: the free-space cloud extraction per step of the mapping (PC_free,t) with the parts'
+// parameters (1 cm cubes) and with the whole-object ones (4 cm), which the step times above exclude.
+//
+//   bench_parts_step --db DB --session FILE [--seed S] [--set name=value]... (parts::set_parts_param)
 
 #include <algorithm>
 #include <chrono>
@@ -17,6 +20,7 @@
 
 #include "core/engine/engine.hpp"
 #include "core/mapping/session_mapper.hpp"
+#include "core/parts/part_params.hpp"
 #include "core/parts/parts_session.hpp"
 #include "core/recognition/recognizer.hpp"
 #include "core/session/session_store.hpp"
@@ -37,7 +41,11 @@ double percentile(std::vector<double> v, double q) {
 int main(int argc, char** argv) {
   std::string db_path, session_path;
   std::uint64_t seed = 1;
+  parts::PartsParams params;
   for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--set"))
+      if (Status st = parts::set_parts_param(params, argv[i + 1]); !st)
+        return std::fprintf(stderr, "--set %s: %s\n", argv[i + 1], st.error().message.c_str()), 2;
     if (!std::strcmp(argv[i], "--db")) db_path = argv[i + 1];
     if (!std::strcmp(argv[i], "--session")) session_path = argv[i + 1];
     if (!std::strcmp(argv[i], "--seed")) seed = std::stoull(argv[i + 1]);
@@ -58,7 +66,6 @@ int main(int argc, char** argv) {
               db->objects.size(), part_db->size(), load_s);
   std::printf("session %s: %zu steps\n\n", session_path.c_str(), session->steps.size());
 
-  const parts::PartsParams params;
   std::vector<double> ours, regions_ms, filters_ms, fitting_ms;
   std::size_t max_regions = 0;
   const Status st =
@@ -73,7 +80,11 @@ int main(int argc, char** argv) {
 
   // Baseline: the whole-object BRICPSF step on the same maps.
   const recognition::RecognitionParams rp;
-  const auto maps = mapping::map_session(*session, engine::mapping_params_for(params.filter));
+  const auto maps = mapping::map_session(*session, engine::mapping_params_for(rp));
+  const auto part_maps = mapping::map_session(*session, engine::mapping_params_for(params.filter));
+  std::vector<double> free_parts, free_base;
+  for (const auto& m : part_maps) free_parts.push_back(m.free_cloud_ms);
+  for (const auto& m : maps) free_base.push_back(m.free_cloud_ms);
   auto bricpsf = recognition::make_recognizer(recognition::Method::bricpsf, *db, rp, seed);
   std::vector<double> base;
   for (const auto& m : maps) {
@@ -96,6 +107,8 @@ int main(int argc, char** argv) {
   row("  region filters", filters_ms);
   row("  part fitting", fitting_ms);
   row("baseline: whole-object BRICPSF", base);
+  row("mapping: PC_free, parts' res_free", free_parts);
+  row("mapping: PC_free, whole-object res_free", free_base);
   const double med = percentile(ours, 0.5);
   std::printf("\nregions at most %zu; budget: median <= 250 ms: %s (%.1f ms); parts / BRICPSF median %.2f\n",
               max_regions, med <= 250.0 ? "met" : "MISSED", med, med / std::max(percentile(base, 0.5), 1e-9));

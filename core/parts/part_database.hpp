@@ -5,7 +5,8 @@
 // parts),
 // so that the region filters run the unchanged Batch RANSAC / BRICPSF machinery of core/recognition
 // against parts; plus, per part, its object (an index into the object database) and T_object_part.
-// A hypothesis of a region filter is (part, T_world_part).
+// A hypothesis of a region filter is (part, T_world_part). The sparse cloud's normals (part frame) are
+// taken from the object's coarse normals at load (the sparse points are coarse points of the object).
 
 #include <string>
 #include <vector>

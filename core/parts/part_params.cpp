@@ -1,5 +1,6 @@
 #include "core/parts/part_params.hpp"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 namespace haptoscope::parts {
@@ -17,6 +18,37 @@ std::string part_params_json(const PartBuildParams& p) {
   j["normal_radius"] = p.features.normal_radius;
   j["feature_radius"] = p.features.feature_radius;
   return j.dump();
+}
+
+Status set_parts_param(PartsParams& params, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos) return make_error("--set", assignment, "expected name=value");
+  const std::string name = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  if (name == "part_feature_pruning") {
+    if (value == "1" || value == "true") {
+      params.search.feature_pruning = true;
+    } else if (value == "0" || value == "false") {
+      params.search.feature_pruning = false;
+    } else {
+      return make_error("--set", name, "expected 0, 1, true or false, got '" + value + "'");
+    }
+    return ok_status();
+  }
+  if (name == "part_normal_tolerance") {
+    double v = 0.0;
+    try {
+      std::size_t used = 0;
+      v = std::stod(value, &used);
+      if (used != value.size()) throw std::invalid_argument(value);
+    } catch (const std::exception&) {
+      return make_error("--set", name, "expected a number (rad), got '" + value + "'");
+    }
+    if (!(v > 0.0 && v <= M_PI))
+      return make_error("--set", name, "expected a value in (0, pi] rad, got " + value);
+    params.search.normal_tolerance = v;
+    return ok_status();
+  }
+  return recognition::set_param(params.filter, assignment);
 }
 
 }  // namespace haptoscope::parts

@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "core/common/result.hpp"
+
 #include "core/features/fpfh.hpp"
 #include "core/mapping/cumulative_edges.hpp"
 #include "core/recognition/recognition_params.hpp"
@@ -56,10 +58,19 @@ struct FittingParams {
   int max_hypotheses = 100;          // object hypotheses reported (best first, near-duplicates dropped)
 };
 
+// How the region filters search for registrations (part_ransac.hpp; not in the thesis, docs/parts.md).
+struct PartSearchParams {
+  // true: Batch RANSAC as for whole objects (FPFH pruning to W = filter.pruning_neighbours);
+  // false: part_ransac() below (every part point a candidate, pairs checked by distance and normals).
+  bool feature_pruning = false;
+  double normal_tolerance = 0.35;  // rad: point-pair angles must match the input's within this (20 deg)
+};
+
 struct PartsParams {
   RegionParams regions;
   ExitParams exit;
   FittingParams fitting;
+  PartSearchParams search;
   // The per-region BRICPSF filters (§9.3.2): the recognition parameters, with a smaller state than
   // the whole-object filter (several filters per step share the 250 ms budget, docs/parts.md).
   recognition::RecognitionParams filter = [] {
@@ -67,9 +78,21 @@ struct PartsParams {
     p.num_triplets = 8;
     p.registrations_per_triplet = 100;
     p.num_hypotheses = 50;
-    p.pruning_neighbours = 1000;
+    p.pruning_neighbours = 1000;  // only with search.feature_pruning
+    // Project choices for parts (docs/parts.md "Accuracy"): the thesis's d_outlier 0.2 m and its
+    // 4 cm free-space cubes are for whole objects; with them every part lying within a few mm of a
+    // region scores the same (ln w ~ -0.0001) and no 4 cm cube near a part is wholly free. A region
+    // is a few cm across: Eq 4.1 with 1 cm, free space at the OctoMap leaf (1 cm, d_thresh = res_free / 2).
+    p.d_outlier = 0.01;
+    p.res_free = 0.01;
+    p.d_thresh = 0.005;
     return p;
   }();
 };
+
+// `--set name=value` for recognition by parts: part_feature_pruning (0/1) and part_normal_tolerance
+// (rad) set `search`; every other name is a region-filter parameter (recognition::set_param on
+// `filter`). Errors name the parameter and what was expected; `params` is unchanged on error.
+[[nodiscard]] Status set_parts_param(PartsParams& params, const std::string& assignment);
 
 }  // namespace haptoscope::parts

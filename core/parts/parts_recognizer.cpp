@@ -59,7 +59,8 @@ PartsStepOutput PartsRecognizer::step(const PartsStepInput& input, const std::at
         it = filters_
                  .emplace(r.id,
                           RegionFilter(parts_, params_.filter,
-                                       derive_seed(seed_, kRegionPurpose, static_cast<std::uint64_t>(r.id))))
+                                       derive_seed(seed_, kRegionPurpose, static_cast<std::uint64_t>(r.id)),
+                                       params_.search))
                  .first;
         if (r.status == RegionStatus::merged)
           it->second.start_merged(in, sources[r.id], cancel);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/parts/part_ransac.hpp"
 #include "core/recognition/hypothesis_ops.hpp"
 #include "core/recognition/hypothesis_state.hpp"
 
@@ -12,13 +13,26 @@ namespace rd = recognition::detail;
 using recognition::TrackedHypothesis;
 
 RegionFilter::RegionFilter(const PartDatabase& parts, const recognition::RecognitionParams& params,
-                           std::uint64_t seed)
-    : parts_(parts), params_(params), base_(rd::base_seed(seed, params)) {}
+                           std::uint64_t seed, const PartSearchParams& search)
+    : parts_(parts), params_(params), search_(search), base_(rd::base_seed(seed, params)) {}
 
 std::vector<TrackedHypothesis> RegionFilter::ransac(const RegionInput& input, std::size_t keep,
                                                     const std::atomic<bool>* cancel) {
   const geometry::Cloud no_free;
   const geometry::Cloud& free = input.free_cloud != nullptr ? *input.free_cloud : no_free;
+  if (!search_.feature_pruning) {
+    // The geometric search (part_ransac.hpp): the pads' normals, or normals of the region cloud.
+    const bool pads =
+        params_.tactile_normals && input.normals != nullptr && input.normals->size() == input.points->size();
+    const std::vector<Eigen::Vector3d> own =
+        pads ? std::vector<Eigen::Vector3d>{} : recognition::input_normals(*input.points, params_);
+    const auto t0 = rd::Clock::now();
+    PartRansacInput pi{*input.points, pads ? *input.normals : own, free, params_.num_hypotheses};
+    std::vector<recognition::Hypothesis> hyps =
+        part_ransac(pi, parts_.parts, params_, search_, rd::ransac_seed(base_, input.step), cancel);
+    times_.ransac_ms += rd::ms_since(t0);
+    return rd::as_tracked(std::move(hyps), input.step, keep);
+  }
   recognition::BatchRansacInput ri{*input.points, free};
   if (params_.tactile_image_features && input.features != nullptr &&
       input.features->size() == input.points->size())

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/parts/part_database.hpp"
+#include "core/parts/part_params.hpp"
 #include "core/recognition/recognizer.hpp"
 
 namespace haptoscope::parts {
@@ -36,7 +37,8 @@ struct MergeSource {
 
 class RegionFilter {
  public:
-  RegionFilter(const PartDatabase& parts, const recognition::RecognitionParams& params, std::uint64_t seed);
+  RegionFilter(const PartDatabase& parts, const recognition::RecognitionParams& params, std::uint64_t seed,
+               const PartSearchParams& search = {});
 
   // New: the state is the top np of Batch RANSAC.
   void start(const RegionInput& input, const std::atomic<bool>* cancel = nullptr);
@@ -56,6 +58,7 @@ class RegionFilter {
                                                                    const std::atomic<bool>* cancel);
   const PartDatabase& parts_;
   recognition::RecognitionParams params_;
+  PartSearchParams search_;
   std::uint64_t base_;
   std::int64_t next_id_ = 0;
   std::vector<recognition::TrackedHypothesis> state_;

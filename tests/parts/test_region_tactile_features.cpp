@@ -73,7 +73,9 @@ TEST(RegionTactileFeatures, RegionFilterTakesTheRegionFeaturesWhenSwitchedOn) {
     recognition::RecognitionParams p = PartsParams{}.filter;
     p.tactile_image_features = tactile;
     p.triplet_min_dist = 0.005;
-    RegionFilter filter(*db, p, 5);
+    PartSearchParams search;
+    search.feature_pruning = true;  // features enter the search only through Batch RANSAC's pruning
+    RegionFilter filter(*db, p, 5, search);
     filter.start({0, &region, nullptr, &f});
     return filter.state().size();
   };
