@@ -12,6 +12,7 @@
 
 #include "core/common/rng.hpp"
 #include "core/recognition/arun.hpp"
+#include "core/recognition/candidate_triples.hpp"
 #include "core/recognition/evaluation.hpp"
 #include "core/recognition/hypothesis_ops.hpp"
 #include "core/recognition/triplet_sampling.hpp"
@@ -56,111 +57,170 @@ class KeepBound {
   std::priority_queue<double, std::vector<double>, std::greater<>> best_;  // min-heap
 };
 
-// A cheap necessary condition for |sqrt(sq) - d| <= tol on the squared distance (no square root):
-// sq within [(d - tol)^2, (d + tol)^2] widened by a relative 1e-9, far beyond the rounding of either
-// side, so every candidate the exact test accepts passes it (the exact test still decides).
-class DistanceBand {
+// The prescreen of registration candidates (a project choice, not in the thesis; on when
+// registration_candidates > R): each of a triplet's M candidate registrations is scored by Eq 5.1 on
+// a fixed subsample of prescreen_points contact points (evenly strided over PC_cum) and the free-space
+// points, and the R best become the triplet's registrations, evaluated in full as before.
+class Prescreen {
  public:
-  DistanceBand(double d, double tol) {
-    const double lo = std::max(0.0, d - tol), hi = d + tol;
-    lo_sq_ = lo * lo * (1.0 - 1e-9);
-    hi_sq_ = hi * hi * (1.0 + 1e-9);
+  Prescreen(const RecognitionParams& params, const EvaluationClouds& full, const EvaluationParams& eval)
+      : active_(params.registration_candidates > params.registrations_per_triplet), eval_(eval) {
+    if (!active_) return;
+    const std::size_t n = full.contact.size();
+    const auto m = static_cast<std::size_t>(std::max(1, params.prescreen_points));
+    if (n <= m) {
+      sub_.assign(full.contact.begin(), full.contact.end());
+    } else {
+      sub_.reserve(m);
+      for (std::size_t i = 0; i < m; ++i) sub_.push_back(full.contact[(i * n) / m]);
+    }
+    clouds_ = EvaluationClouds{sub_, full.free, full.free_grid};
   }
-  [[nodiscard]] bool may_match(double sq) const { return sq >= lo_sq_ && sq <= hi_sq_; }
+  [[nodiscard]] bool active() const { return active_; }
+  [[nodiscard]] double score(const database::Database& db, int object, const geometry::Pose& T,
+                             const HypothesisOps& ops) const {
+    return ops.evaluate(db, object, T, clouds_, eval_).log_weight;
+  }
 
  private:
-  double lo_sq_ = 0.0, hi_sq_ = 0.0;
+  bool active_;
+  EvaluationParams eval_;
+  std::vector<geometry::Vec3> sub_;
+  EvaluationClouds clouds_;
+};
+
+// What an evaluation must beat to matter (a worker thread's view): with keep_per_object = k > 0 the
+// k-th best of its object so far (a hypothesis below k others of its object is not among the k best
+// of that object, so it is filtered out); else the `keep` best overall (KeepBound).
+class ThreadBounds {
+ public:
+  ThreadBounds(int keep, int keep_per_object, int num_objects)
+      : overall_(keep_per_object > 0 ? 0 : keep),
+        per_object_(keep_per_object > 0 ? static_cast<std::size_t>(num_objects) : 0,
+                    KeepBound(keep_per_object)) {}
+  [[nodiscard]] double bound(int object) const {
+    return per_object_.empty() ? overall_.bound() : per_object_[static_cast<std::size_t>(object)].bound();
+  }
+  void add(int object, double log_weight) {
+    if (per_object_.empty())
+      overall_.add(log_weight);
+    else
+      per_object_[static_cast<std::size_t>(object)].add(log_weight);
+  }
+
+ private:
+  KeepBound overall_;
+  std::vector<KeepBound> per_object_;
 };
 
 // Steps 2-4 for one triplet: pruning, R registrations, their evaluation. Appends to `out`.
 void run_triplet(int index, const TripletJob& job, const BatchRansacInput& input,
                  const database::Database& db, const RecognitionParams& params,
                  const EvaluationParams& eval_params, const EvaluationClouds& clouds,
-                 const HypothesisOps& ops, std::uint64_t seed, std::vector<Hypothesis>& out,
-                 ThreadTimes& times, KeepBound& keep) {
+                 const Prescreen& prescreen, const HypothesisOps& ops, std::uint64_t seed,
+                 std::vector<Hypothesis>& out, ThreadTimes& times, ThreadBounds& keep) {
   const int num_objects = static_cast<int>(db.objects.size());
   const int R = params.registrations_per_triplet;
 
-  // Step 2: pruning — the W nearest database features of each triplet feature, grouped by object.
+  // Step 2: pruning — the W nearest database features of each triplet feature, by object.
   auto t0 = Clock::now();
   std::array<std::vector<features::FeatureMatch>, 3> pruned;
-  std::array<std::vector<std::vector<int>>, 3> by_object;  // [k][object] -> coarse point indices
   const std::array<features::Fpfh, 3> queries{*job.features[0], *job.features[1], *job.features[2]};
   std::vector<std::vector<features::FeatureMatch>> matches =
       db.feature_index.nearest(std::span<const features::Fpfh>(queries), params.pruning_neighbours);
-  for (int k = 0; k < 3; ++k) {
-    pruned[k] = std::move(matches[static_cast<std::size_t>(k)]);
-    by_object[k].assign(num_objects, {});
-    for (const features::FeatureMatch& m : pruned[k]) by_object[k][m.ref.object].push_back(m.ref.point);
-  }
-  // First candidates whose object also occurs in the second and third sets.
-  std::vector<int> firsts;
-  firsts.reserve(pruned[0].size());
-  for (int j = 0; j < static_cast<int>(pruned[0].size()); ++j) {
-    const int obj = pruned[0][j].ref.object;
-    if (!by_object[1][obj].empty() && !by_object[2][obj].empty()) firsts.push_back(j);
-  }
+  for (int k = 0; k < 3; ++k) pruned[k] = std::move(matches[static_cast<std::size_t>(k)]);
+  const PrunedCandidates candidates = bucket_candidates(pruned, num_objects);
   times.pruning += seconds_since(t0);
 
   // Step 3: triplet registration.
   const geometry::Cloud& cloud = input.contact_cloud;
   const std::array<geometry::Vec3, 3> p_in{cloud[job.points[0]], cloud[job.points[1]], cloud[job.points[2]]};
-  const double d01 = (p_in[0] - p_in[1]).norm(), d02 = (p_in[0] - p_in[2]).norm(),
-               d12 = (p_in[1] - p_in[2]).norm();
-  const double tol = params.triplet_dist_tol;
-  const DistanceBand band01(d01, tol), band02(d02, tol), band12(d12, tol);
-
+  TripleSampler sampler(candidates, db, p_in, params.triplet_dist_tol);
   Rng rng(derive_seed(seed, kRegistrationPurpose, static_cast<std::uint64_t>(index)));
-  std::vector<int> second, third;
-  for (int s = 0; s < R; ++s) {
-    auto tr = Clock::now();
-    std::optional<RigidFit> fit;
-    int obj = -1;
-    for (int attempt = 0; attempt < kRegistrationAttempts && !firsts.empty(); ++attempt) {
-      const features::FeatureRef& r1 =
-          pruned[0][firsts[std::uniform_int_distribution<std::size_t>(0, firsts.size() - 1)(rng)]].ref;
-      obj = r1.object;
-      const geometry::Cloud& coarse = db.objects[obj].model.coarse_points;
-      const geometry::Vec3& q1 = coarse[r1.point];
-      second.clear();
-      for (const int j : by_object[1][obj])
-        if (band01.may_match((coarse[j] - q1).squaredNorm()) &&
-            std::abs((coarse[j] - q1).norm() - d01) <= tol)
-          second.push_back(j);
-      if (second.empty()) continue;
-      const geometry::Vec3& q2 =
-          coarse[second[std::uniform_int_distribution<std::size_t>(0, second.size() - 1)(rng)]];
-      third.clear();
-      for (const int j : by_object[2][obj])
-        if (band02.may_match((coarse[j] - q1).squaredNorm()) &&
-            band12.may_match((coarse[j] - q2).squaredNorm()) &&
-            std::abs((coarse[j] - q1).norm() - d02) <= tol && std::abs((coarse[j] - q2).norm() - d12) <= tol)
-          third.push_back(j);
-      if (third.empty()) continue;
-      const geometry::Vec3& q3 =
-          coarse[third[std::uniform_int_distribution<std::size_t>(0, third.size() - 1)(rng)]];
-      const std::array<geometry::Vec3, 3> q_obj{q1, q2, q3};
-      RigidFit f = fit_rigid_transform(q_obj, p_in);  // object -> world
+  // One registration: draws until a candidate triple gives a non-degenerate fit (object -> world).
+  const auto register_one = [&](int& obj) -> std::optional<RigidFit> {
+    int attempts_left = kRegistrationAttempts;
+    while (std::optional<CandidateTriple> t = sampler.sample(rng, attempts_left)) {
+      const geometry::Cloud& coarse = db.objects[static_cast<std::size_t>(t->object)].model.coarse_points;
+      const std::array<geometry::Vec3, 3> q_obj{coarse[t->points[0]], coarse[t->points[1]],
+                                                coarse[t->points[2]]};
+      RigidFit f = fit_rigid_transform(q_obj, p_in);
       if (f.ok()) {
-        fit = f;
-        break;
+        obj = t->object;
+        return f;
       }
     }
-    times.registration += seconds_since(tr);
-    if (!fit) {
+    return std::nullopt;
+  };
+
+  // The registrations to evaluate: R draws (the thesis), or with a prescreen the R best of M draws.
+  struct Registration {
+    int object = -1;
+    geometry::Pose T = geometry::Pose::Identity();
+  };
+  std::vector<std::optional<Registration>> registrations;
+  registrations.reserve(static_cast<std::size_t>(R));
+  const int M = prescreen.active() ? std::max(R, params.registration_candidates) : R;
+  if (!prescreen.active()) {
+    for (int s = 0; s < R; ++s) {
+      auto tr = Clock::now();
+      int obj = -1;
+      const std::optional<RigidFit> fit = register_one(obj);
+      times.registration += seconds_since(tr);
+      registrations.push_back(fit ? std::optional<Registration>(Registration{obj, fit->T_target_source})
+                                  : std::nullopt);
+    }
+  } else {
+    auto tr = Clock::now();
+    struct Scored {
+      double score;
+      int draw;
+      Registration reg;
+    };
+    std::vector<Scored> scored;
+    scored.reserve(static_cast<std::size_t>(M));
+    double prescreen_s = 0.0;
+    for (int s = 0; s < M; ++s) {
+      int obj = -1;
+      const std::optional<RigidFit> fit = register_one(obj);
+      if (!fit) continue;
+      auto tp = Clock::now();
+      const double score = prescreen.score(db, obj, fit->T_target_source, ops);
+      prescreen_s += seconds_since(tp);
+      scored.push_back({score, s, {obj, fit->T_target_source}});
+    }
+    // The R best prescreen scores (ties: the earlier draw), then in draw order.
+    const auto better = [](const Scored& a, const Scored& b) {
+      return a.score != b.score ? a.score > b.score : a.draw < b.draw;
+    };
+    const std::size_t take = std::min(scored.size(), static_cast<std::size_t>(R));
+    std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(take), scored.end(),
+                      better);
+    scored.resize(take);
+    std::sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.draw < b.draw; });
+    for (const Scored& sc : scored) registrations.push_back(sc.reg);
+    while (static_cast<int>(registrations.size()) < R) registrations.push_back(std::nullopt);
+    times.registration += seconds_since(tr) - prescreen_s;
+    times.evaluation += prescreen_s;
+  }
+
+  for (int s = 0; s < R; ++s) {
+    const std::optional<Registration>& reg = registrations[static_cast<std::size_t>(s)];
+    if (!reg) {
       ++times.failed;
       continue;
     }
+    const int obj = reg->object;
 
     // Step 4: evaluation of the input against the object (Eq 4.1/4.2, with free space Eq 5.1-5.4).
     auto te = Clock::now();
     Hypothesis h;
     h.id = static_cast<std::int64_t>(index) * R + s;
     h.object = obj;
-    h.T_world_object = fit->T_target_source;
-    if (input.keep > 0) {
+    h.T_world_object = reg->T;
+    if (input.keep > 0 || input.keep_per_object > 0) {
       std::optional<Evaluation> ev =
-          ops.evaluate_above(db, obj, h.T_world_object, clouds, eval_params, keep.bound());
+          ops.evaluate_above(db, obj, h.T_world_object, clouds, eval_params, keep.bound(obj));
       if (!ev) {
         ++times.registrations;
         ++times.stopped;
@@ -168,7 +228,7 @@ void run_triplet(int index, const TripletJob& job, const BatchRansacInput& input
         continue;
       }
       h.evaluation = *ev;
-      keep.add(h.evaluation.log_weight);
+      keep.add(obj, h.evaluation.log_weight);
     } else {
       h.evaluation = ops.evaluate(db, obj, h.T_world_object, clouds, eval_params);
     }
@@ -300,12 +360,15 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
     free_grid = geometry::PointGrid(input.free_cloud, free_grid_cell(params.res_free));
     clouds.free_grid = &free_grid;
   }
+  const Prescreen prescreen(params, clouds, eval_params);
   const int n_jobs = static_cast<int>(jobs.size());
   int n_threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   n_threads = std::min(n_threads, n_jobs);
   std::vector<std::vector<Hypothesis>> per_triplet(jobs.size());
   std::vector<ThreadTimes> thread_times(static_cast<std::size_t>(n_threads));
-  std::vector<KeepBound> keep_bounds(static_cast<std::size_t>(n_threads), KeepBound(input.keep));
+  std::vector<ThreadBounds> keep_bounds(
+      static_cast<std::size_t>(n_threads),
+      ThreadBounds(input.keep, input.keep_per_object, static_cast<int>(db.objects.size())));
   std::atomic<int> next{0};
   std::atomic<bool> was_cancelled{false};
   const auto worker = [&](int t) {
@@ -317,7 +380,7 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
       const int i = next.fetch_add(1);
       if (i >= n_jobs) return;
       per_triplet[i].reserve(static_cast<std::size_t>(params.registrations_per_triplet));
-      run_triplet(i, jobs[i], input, db, params, eval_params, clouds, ops, seed, per_triplet[i],
+      run_triplet(i, jobs[i], input, db, params, eval_params, clouds, prescreen, ops, seed, per_triplet[i],
                   thread_times[t], keep_bounds[t]);
     }
   };
@@ -344,6 +407,14 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
   result.reserve(total);
   for (auto& v : per_triplet) result.insert(result.end(), v.begin(), v.end());
   std::sort(result.begin(), result.end(), ranks_before);
+  if (input.keep_per_object > 0) {  // at most keep_per_object per object, best first
+    std::vector<int> taken(db.objects.size(), 0);
+    std::vector<Hypothesis> limited;
+    for (Hypothesis& h : result)
+      if (++taken[static_cast<std::size_t>(h.object)] <= input.keep_per_object)
+        limited.push_back(std::move(h));
+    result = std::move(limited);
+  }
   if (input.keep > 0 && result.size() > static_cast<std::size_t>(input.keep))
     result.resize(static_cast<std::size_t>(input.keep));
   return finish();

@@ -62,6 +62,10 @@ struct BatchRansacInput {
   // (HypothesisOps::evaluate_above). The result is the first `keep` of the full result, whatever
   // the thread count and schedule. 0: every hypothesis.
   int keep = 0;
+  // > 0: at most this many hypotheses per object, the best of each (then at most `keep` in all); an
+  // evaluation that certainly ranks below this many of its object is stopped early. The result is
+  // the full result filtered so, whatever the thread count. 0: no limit per object.
+  int keep_per_object = 0;
 };
 
 // What happened, for reports, the engine's per-stage timings and the bench.

@@ -44,6 +44,9 @@ class BricpsfStatic final : public Recognizer {
     set_tactile_inputs(ransac_input, input, params_);
     ransac_input.ops = &ops_;
     ransac_input.keep = params_.num_hypotheses;  // only the best np are used
+    // A project choice (not in the thesis): at most max_fresh_per_object new hypotheses per object, so
+    // that near-copies of one object's registrations do not fill the (1-Psi) np new slots.
+    ransac_input.keep_per_object = params_.max_fresh_per_object;
     RansacRun run = run_ransac(ransac_input, db_, params_, ransac_seed(base_, input.step), cancel, out.times);
     if (run.stats.cancelled) return cancel_step(out, state_, t0);
     const auto np = static_cast<std::size_t>(params_.num_hypotheses);

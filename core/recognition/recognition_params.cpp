@@ -54,6 +54,11 @@ constexpr ParamDescriptor kTable[] = {
    "W: nearest database features kept per triplet feature"},
   {"d_outlier", &P::d_outlier, "m", 0.0, 1.0, true, "Eq 4.1",
    "contact points at least this far from the object count as outliers (error 1)"},
+  {"registration_candidates", &P::registration_candidates, "count", 0.0, 1000000.0, false, "§4.3",
+   "M: candidate registrations drawn per triplet; when M > R the R best by Eq 5.1 on prescreen_points "
+   "contact points (and the free space) are the triplet's registrations (not in the thesis; <= R: R draws)"},
+  {"prescreen_points", &P::prescreen_points, "count", 1.0, 100000.0, false, "§4.3",
+   "contact points (evenly strided over PC_cum) of the registration prescreen (not in the thesis)"},
   {"d_thresh", &P::d_thresh, "m", 0.0, 0.5, true, "Eq 5.3",
    "free-space points closer than this to the object are penalised"},
   {"lambda", &P::lambda, "1", 0.0, 100.0, false, "Eq 5.4",
@@ -64,6 +69,9 @@ constexpr ParamDescriptor kTable[] = {
    "np: hypotheses in the BRICPSF state"},
   {"psi", &P::psi, "1", 0.0, 1.0, false, "§5.3",
    "Psi: share of the state kept from evolved hypotheses, the rest from Batch RANSAC"},
+  {"max_fresh_per_object", &P::max_fresh_per_object, "count", 0.0, 100000.0, false, "§5.3",
+   "at most this many of the (1-Psi) np Batch RANSAC hypotheses admitted per step per object (0: no "
+   "limit, the thesis; not in it)"},
   {"icp_max_iterations", &P::icp_max_iterations, "count", 0.0, 1000.0, false, "§5.3.1",
    "ICP iterations per hypothesis"},
   {"icp_max_correspondence", &P::icp_max_correspondence, "m", 0.0, 1.0, true, "§5.3.1",

@@ -36,14 +36,19 @@ struct RecognitionParams {
   int registrations_per_triplet = 200;  // R: registrations per triplet (N*R hypotheses)
   int pruning_neighbours = 3000;        // W: nearest database features kept per triplet feature
   double d_outlier = 0.20;              // m: Eq 4.1 outlier distance (§6.1.3 prints 20 cm)
+  int registration_candidates = 0;      // M: candidate registrations drawn per triplet, the R best on a
+                                        // prescreen subsample are kept (<= R: R draws, the thesis; not in it)
+  int prescreen_points = 32;            // contact points of that prescreen subsample (not in the thesis)
   // §5 Evaluation with free space
   double d_thresh = 0.02;      // m: Eq 5.3 free-space distance threshold (= res_free / 2)
   double lambda = 0.02;        // 1: Eq 5.4 weight of the free-space error
   bool use_free_space = true;  // multiply wt_free into Eq 5.1 (off: wt = wt_cont, `--no-free-space`)
   // §6 BRICPSF
-  int num_hypotheses = 100;     // np: hypotheses in the state
-  double psi = 0.8;             // Psi: share of the state kept from evolved hypotheses (rest from RANSAC)
-  int icp_max_iterations = 20;  // ICP iterations per hypothesis
+  int num_hypotheses = 100;      // np: hypotheses in the state
+  double psi = 0.8;              // Psi: share of the state kept from evolved hypotheses (rest from RANSAC)
+  int max_fresh_per_object = 0;  // at most this many of the (1-Psi) np new hypotheses per object (0: no
+                                 // limit, the thesis; not in it)
+  int icp_max_iterations = 20;   // ICP iterations per hypothesis
   double icp_max_correspondence = 0.03;  // m: ICP pairs farther than this are rejected
   double icp_max_translation = 0.02;     // m: max total ICP change of the object origin per step
   double icp_max_rotation = 0.2;         // rad: max total ICP change of orientation per step
