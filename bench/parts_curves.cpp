@@ -7,7 +7,8 @@
 //   part rate  = regions (>= 50 % of their points on the true object) with the true part in the
 //                filter's top 5, over those regions
 //   object rate = runs whose top-1 object hypothesis is the true object
-//   pose error = mean ADD (mm) of the top-1 over the runs where it is the true object
+//   pose error = mean ADD (mm) of the top-1 over the runs where it is the true object; adds_mm: the
+//                same with the symmetry-aware ADD-S (a cube's or a cylinder's pose is ambiguous)
 //
 //   bench_parts_curves --db DB [--seed S] [--rows] [--regions] [--set name=value]... SESSION...
 
@@ -33,7 +34,7 @@ namespace {
 
 struct StepCurve {
   int runs = 0, correct = 0, regions = 0, part_top5 = 0, part_top1 = 0, with_part_run = 0;
-  double pose_sum = 0.0, part_pose_sum = 0.0;
+  double pose_sum = 0.0, adds_sum = 0.0, part_pose_sum = 0.0;
   int part_pose_n = 0;
 };
 
@@ -141,7 +142,10 @@ int main(int argc, char** argv) {
       StepCurve& c = curves[step.index];
       ++c.runs;
       c.correct += m.correct ? 1 : 0;
-      if (m.correct) c.pose_sum += m.pose_error_m;
+      if (m.correct) {
+        c.pose_sum += m.pose_error_m;
+        c.adds_sum += m.symmetric_pose_error_m;
+      }
       int on_object = 0, top5 = 0;
       for (const parts::RegionReport& r : out.regions) {
         if (r.status == parts::RegionStatus::deleted) continue;
@@ -196,13 +200,14 @@ int main(int argc, char** argv) {
     }
     std::fflush(stdout);
   }
-  std::printf("\n%4s %5s %8s %9s %9s %10s %9s %10s %10s\n", "step", "runs", "regions", "part_top5",
-              "part_top1", "run_part5", "object", "pose_mm", "part_add");
+  std::printf("\n%4s %5s %8s %9s %9s %10s %9s %10s %10s %10s\n", "step", "runs", "regions", "part_top5",
+              "part_top1", "run_part5", "object", "pose_mm", "adds_mm", "part_add");
   for (const auto& [step, c] : curves) {
     const auto pct = [](int a, int b) { return b > 0 ? 100.0 * a / b : 0.0; };
-    std::printf("%4d %5d %8d %8.0f%% %8.0f%% %9.0f%% %8.0f%% %10.1f %10.1f\n", step, c.runs, c.regions,
+    std::printf("%4d %5d %8d %8.0f%% %8.0f%% %9.0f%% %8.0f%% %10.1f %10.1f %10.1f\n", step, c.runs, c.regions,
                 pct(c.part_top5, c.regions), pct(c.part_top1, c.regions), pct(c.with_part_run, c.runs),
                 pct(c.correct, c.runs), c.correct > 0 ? 1000.0 * c.pose_sum / c.correct : 0.0,
+                c.correct > 0 ? 1000.0 * c.adds_sum / c.correct : 0.0,
                 c.part_pose_n > 0 ? 1000.0 * c.part_pose_sum / c.part_pose_n : 0.0);
   }
   return 0;

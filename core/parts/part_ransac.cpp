@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <queue>
 
 #include "core/common/rng.hpp"
 #include "core/recognition/arun.hpp"
@@ -104,6 +108,7 @@ std::vector<rec::Hypothesis> part_ransac(const PartRansacInput& input, const dat
     Rng rng(derive_seed(seed, rec::kRegistrationPurpose, static_cast<std::uint64_t>(index)));
     std::uniform_int_distribution<std::size_t> pick_first(0, firsts.size() - 1);
     std::vector<int> second, third;
+    std::priority_queue<double, std::vector<double>, std::greater<>> best;  // the `keep` best log weights
     auto& out = per_triplet[static_cast<std::size_t>(index)];
     out.reserve(static_cast<std::size_t>(R));
     for (int s = 0; s < R; ++s) {
@@ -149,7 +154,21 @@ std::vector<rec::Hypothesis> part_ransac(const PartRansacInput& input, const dat
       h.id = static_cast<std::int64_t>(index) * R + s;
       h.object = part;
       h.T_world_object = fit->T_target_source;
-      h.evaluation = ops.evaluate(parts, part, h.T_world_object, clouds, ep);  // Eq 5.1
+      // Eq 5.1; with `keep`, an evaluation certainly below the triplet's `keep` best so far stops early
+      // (it cannot be among the `keep` best of the run; per triplet, so independent of the threads).
+      if (input.keep > 0) {
+        const double bound = best.size() == static_cast<std::size_t>(input.keep)
+                                 ? best.top()
+                                 : -std::numeric_limits<double>::infinity();
+        std::optional<rec::Evaluation> ev =
+            ops.evaluate_above(parts, part, h.T_world_object, clouds, ep, bound);
+        if (!ev) continue;
+        h.evaluation = *ev;
+        best.push(h.evaluation.log_weight);
+        if (best.size() > static_cast<std::size_t>(input.keep)) best.pop();
+      } else {
+        h.evaluation = ops.evaluate(parts, part, h.T_world_object, clouds, ep);
+      }
       h.origin = rec::HypothesisOrigin::ransac;
       h.triplet = index;
       h.sample = s;
