@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "widgets/ground_truth_gizmo.hpp"
 #include "widgets/input_script.hpp"
@@ -16,6 +17,7 @@
 #include "widgets/point_layer.hpp"
 #include "widgets/scene_edges_layer.hpp"
 #include "widgets/scene_object_layers.hpp"
+#include "widgets/slider_fit.hpp"
 #include "widgets/vtk_view.hpp"
 
 namespace haptoscope::widgets {
@@ -35,6 +37,14 @@ struct SceneLayers {
   SceneSurfaceOptions surface;  // object mesh, ghost mesh, pads (scene_object_layers.hpp)
 };
 
+// Where the last frame drew a slider (pixels), with its text's width, for figure recipes: a test checks
+// that the text fits the frame and the frame fits the panel.
+struct DrawnSlider {
+  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  float text_width = 0, frame_padding = 0;
+  float content_right = 0;  // the window's content region right edge
+};
+
 struct ScenePanelState {
   std::unique_ptr<VtkView> view;
   std::unique_ptr<PointLayer> contacts, current, free_space, hypothesis, truth;
@@ -51,6 +61,7 @@ struct ScenePanelState {
   std::optional<bool> pending_edges;             // from a recipe, applied once the edge layer exists
   bool built_by_height = false;                  // the contacts' colour mode the layers were built with
   SceneLayers layers;
+  std::optional<DrawnSlider> opacity_slider;  // the free-space opacity slider as drawn (figure recipes)
 };
 
 void create_view(ScenePanelState& s) {
@@ -207,10 +218,21 @@ void draw_toolbar(ScenePanelState& s) {
   checkbox_in_row("this step", &l.current_step);
   checkbox_in_row("free space", &l.free_space);
   note_item("scene.layer.free_space");  // scripted input (tests)
-  if (l.free_space) {
-    next_in_row(font * 5);
-    ImGui::SetNextItemWidth(font * 5);
-    ImGui::SliderFloat("##opacity", &l.free_opacity, 0.05f, 1.0f, "opacity %.2f");
+  s.opacity_slider.reset();
+  if (l.free_space) {  // as wide as its text (a row of its own in a narrow panel; "0.35" when narrower)
+    static constexpr const char* kFormats[] = {"opacity %.2f", "%.2f"};
+    const float row = ImGui::GetWindowContentRegionMax().x - ImGui::GetWindowContentRegionMin().x;
+    const float padding = ImGui::GetStyle().FramePadding.x;
+    const SliderFit fit = fit_slider(kFormats, 1.0f, row, padding,
+                                     [](const std::string& t) { return ImGui::CalcTextSize(t.c_str()).x; });
+    next_in_row(fit.width);
+    ImGui::SetNextItemWidth(fit.width);
+    ImGui::SliderFloat("##opacity", &l.free_opacity, 0.05f, 1.0f, fit.format);
+    note_item("scene.free_space.opacity");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("opacity of the free-space cloud");
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    const float content_right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+    s.opacity_slider = DrawnSlider{a.x, a.y, b.x, b.y, fit.text_width, padding, content_right};
   }
   checkbox_in_row("hypothesis", &l.hypothesis);
   checkbox_in_row("ground truth", &l.ground_truth);
@@ -292,6 +314,11 @@ nlohmann::json save_scene_settings(PanelContext& ctx) {
     const ViewRect& r = s.view->last_rect();
     j["view_rect"] = {r.x, r.y, r.w, r.h};
   }
+  if (const auto& d = s.opacity_slider)  // what was drawn (not restored)
+    j["opacity_slider"] = {{"rect", {d->x0, d->y0, d->x1, d->y1}},
+                           {"text_width", d->text_width},
+                           {"frame_padding", d->frame_padding},
+                           {"content_right", d->content_right}};
   j["layers"] = {{"contacts", l.contacts},
                  {"current_step", l.current_step},
                  {"free_space", l.free_space},

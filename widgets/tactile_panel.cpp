@@ -7,11 +7,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "core/sensor/sensor_model.hpp"
 #include "widgets/annotation_sections.hpp"
 #include "widgets/colormap.hpp"
+#include "widgets/colour_bar_labels.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/tactile_annotations.hpp"
 #include "widgets/tactile_edges_overlay.hpp"
@@ -32,6 +34,8 @@ struct DrawnPad {
 
 struct TactilePanelState {
   std::vector<DrawnPad> drawn;
+  float bar_width = 0;               // the colour bar's width in the last frame
+  std::vector<BarLabel> bar_labels;  // its tick labels
 };
 
 struct SenselReading {
@@ -52,8 +56,10 @@ SenselReading read_sensel(const sensor::SensorLayout& layout, const sensor::Tact
   return r;
 }
 
-// The colour bar: 0 .. foam thickness in mm, with the contact threshold as a white line.
-void draw_colour_bar(double foam_mm, double threshold_mm, float width) {
+// The colour bar: 0 .. foam thickness in mm, with the contact threshold as a white line; tick labels
+// as many as fit the width (colour_bar_labels.hpp), the caption wrapped below them. Returns the labels
+// drawn (x from the bar's left edge), for the figure recipe.
+std::vector<BarLabel> draw_colour_bar(double foam_mm, double threshold_mm, float width) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p = ImGui::GetCursorScreenPos();
   const float h = ImGui::GetFontSize() * 0.8f;
@@ -65,20 +71,31 @@ void draw_colour_bar(double foam_mm, double threshold_mm, float width) {
   const float tx = p.x + static_cast<float>(width * threshold_mm / foam_mm);
   dl->AddLine(ImVec2(tx, p.y - 2), ImVec2(tx, p.y + h + 2), IM_COL32(255, 255, 255, 255), 2.0f);
   ImGui::Dummy(ImVec2(width, h));
-  ImGui::Text("0 mm");
-  ImGui::SameLine();
-  char label[96];
-  std::snprintf(label, sizeof(label), "compression (mm); white: contact threshold %.2f mm", threshold_mm);
-  const float label_w = ImGui::CalcTextSize(label).x;
-  ImGui::SetCursorScreenPos(
-      ImVec2(p.x + std::max(0.0f, (width - label_w) * 0.5f), ImGui::GetCursorScreenPos().y));
-  ImGui::TextUnformatted(label);
-  ImGui::SameLine();
-  char right[32];
-  std::snprintf(right, sizeof(right), "%.1f mm", foam_mm);
-  ImGui::SetCursorScreenPos(
-      ImVec2(p.x + width - ImGui::CalcTextSize(right).x, ImGui::GetCursorScreenPos().y));
-  ImGui::TextUnformatted(right);
+  const auto labels = colour_bar_labels(foam_mm, width, ImGui::GetFontSize(), [](const std::string& t) {
+    return ImGui::CalcTextSize(t.c_str()).x;
+  });
+  const float y = ImGui::GetCursorScreenPos().y;
+  for (const BarLabel& l : labels) {
+    dl->AddLine(ImVec2(p.x + static_cast<float>(width * l.value_mm / foam_mm), p.y + h),
+                ImVec2(p.x + static_cast<float>(width * l.value_mm / foam_mm), p.y + h + 3),
+                ImGui::GetColorU32(ImGuiCol_Text));
+    dl->AddText(ImVec2(p.x + l.x0, y + 2), ImGui::GetColorU32(ImGuiCol_Text), l.text.c_str());
+  }
+  ImGui::Dummy(ImVec2(width, ImGui::GetTextLineHeight() + 2));
+  // The caption in two pieces, side by side when they fit (a piece never breaks inside a number).
+  char threshold[64];
+  std::snprintf(threshold, sizeof(threshold), "white: contact threshold %.2f mm", threshold_mm);
+  const char* what = "compression (mm);";
+  ImGui::TextDisabled("%s", what);
+  if (ImGui::CalcTextSize(what).x + ImGui::GetStyle().ItemSpacing.x + ImGui::CalcTextSize(threshold).x <=
+      width)
+    ImGui::SameLine();
+  ImGui::TextDisabled("%s", threshold);
+  return labels;
+}
+
+std::string pad_title(const sensor::SensorLayout& layout) {
+  return layout.name + (layout.used_for_contact ? "" : " (free space only)");
 }
 
 // One pad's heatmap; returns true when the mouse is over a sensel (readout filled in).
@@ -128,7 +145,8 @@ void draw_tactile_panel(PanelContext& ctx) {
   double foam_mm = 4.0;
   if (!s->sensors.empty()) foam_mm = 1000.0 * s->sensors.front().foam_thickness;
   const float avail = ImGui::GetContentRegionAvail().x;
-  draw_colour_bar(foam_mm, threshold * foam_mm, std::max(1.0f, avail));
+  state.bar_width = std::max(1.0f, avail);
+  state.bar_labels = draw_colour_bar(foam_mm, threshold * foam_mm, state.bar_width);
   ImGui::Text("step %d: %s, %zu images%s", step.index, step.action.c_str(), step.images.size(),
               step.valid ? "" : " (invalid step)");
   ImGui::SameLine();
@@ -136,15 +154,22 @@ void draw_tactile_panel(PanelContext& ctx) {
   draw_tactile_annotation_toggle(ctx);
   ImGui::Separator();
 
-  // Cells sized so that the pads fill the width: as many pads per row as fit at >= 6 px cells.
+  // Cells sized so that the pads fill the width: as many pads per row (at most 6) as fit with their
+  // name above them (a name wider than its pad widens the column), the rest on further rows.
   int max_cols = 1, max_rows = 1;
+  float name_width = 0.0f;
   for (const auto& l : s->sensors) {
     max_cols = std::max(max_cols, l.cols);
     max_rows = std::max(max_rows, l.rows);
+    name_width = std::max(name_width, ImGui::CalcTextSize(pad_title(l).c_str()).x);
   }
   const float spacing = ImGui::GetStyle().ItemSpacing.x;
-  const int per_row = std::clamp(static_cast<int>(step.images.size()), 1, 6);
-  float cell = (avail - spacing * per_row) / static_cast<float>(per_row * max_cols);
+  int per_row = std::clamp(static_cast<int>(step.images.size()), 1, 6);
+  const auto cell_for = [&](int n) { return (avail - spacing * n) / static_cast<float>(n * max_cols); };
+  while (per_row > 1 &&
+         per_row * std::max(name_width, cell_for(per_row) * max_cols) + spacing * (per_row - 1) > avail)
+    --per_row;
+  float cell = cell_for(per_row);
   const float avail_h = ImGui::GetContentRegionAvail().y;
   const int rows_of_pads = (static_cast<int>(step.images.size()) + per_row - 1) / per_row;
   if (rows_of_pads > 0)
@@ -159,7 +184,7 @@ void draw_tactile_panel(PanelContext& ctx) {
     if (!layout) continue;
     if (shown % per_row != 0) ImGui::SameLine();
     ImGui::BeginGroup();
-    ImGui::Text("%s%s", layout->name.c_str(), layout->used_for_contact ? "" : " (free space only)");
+    ImGui::TextUnformatted(pad_title(*layout).c_str());
     const ImVec2 corner = ImGui::GetCursorScreenPos();
     state.drawn.push_back({layout->id, layout->rows, layout->cols, corner.x, corner.y, cell});
     draw_heatmap(*layout, image, threshold, cell, ctx.ui.scale);
@@ -178,8 +203,14 @@ nlohmann::json save_tactile_settings(PanelContext& ctx) {
                     {"cols", p.cols},
                     {"origin", {p.x, p.y}},
                     {"cell", p.cell}});
-  // pads: what was drawn (not restored); edges, masking: the toggles in the panel's header.
-  return {{"pads", pads}, {"edges", tactile_edges_shown(ctx)}, {"masking", annotation_modes(ctx.ui).masking}};
+  const auto& state = ctx.ui.panel_state<TactilePanelState>("tactile");
+  nlohmann::json labels = nlohmann::json::array();
+  for (const BarLabel& l : state.bar_labels) labels.push_back({{"text", l.text}, {"x", {l.x0, l.x1}}});
+  // pads, colour_bar: what was drawn (not restored); edges, masking: the toggles in the panel's header.
+  return {{"pads", pads},
+          {"colour_bar", {{"width", state.bar_width}, {"labels", labels}}},
+          {"edges", tactile_edges_shown(ctx)},
+          {"masking", annotation_modes(ctx.ui).masking}};
 }
 
 void load_tactile_settings(PanelContext& ctx, const nlohmann::json& j) {
