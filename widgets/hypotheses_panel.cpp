@@ -6,9 +6,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <vector>
 
 #include "core/engine/metrics.hpp"
@@ -21,9 +23,18 @@ namespace haptoscope::widgets {
 
 namespace {
 
+// The table's columns; part fitting (method parts) has no wt_cont / wt_free: what it was fitted from.
+constexpr std::array<const char*, 11> kColumns = {
+    "#",   "object", "ln weight", "ln wt_cont",  "ln wt_free",          "origin",
+    "age", "ICP mm", "ICP deg",   "pose err mm", "ln weight over steps"};
+constexpr std::array<const char*, 11> kPartFittingColumns = {
+    "#",       "object",      "ln weight (Eq 9.2)",  "parts", "points", "origin", "age", "ICP mm",
+    "ICP deg", "pose err mm", "ln weight over steps"};
+
 struct HypothesesPanelState {
   int k = 10;
   nlohmann::json shown_rows = nlohmann::json::array();  // the table's last frame, for the recipe
+  nlohmann::json columns = nlohmann::json::array();     // its column headers
   LineageViewState lineage;                             // the river under the table
 };
 
@@ -90,20 +101,30 @@ void draw_hypotheses_panel(PanelContext& ctx) {
   }
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders | ImGuiTableFlags_ScrollY |
                                 ImGuiTableFlags_Resizable | ImGuiTableFlags_SizingFixedFit;
-  ImGui::TextDisabled(
-      "weights as natural logs: ln weight = ln wt_cont + ln wt_free; 0 is weight 1, -1 is 0.37 (hover: "
-      "value)");
+  // Part fitting (method parts) weighs a hypothesis by Eq 9.2 alone: no wt_cont / wt_free; its columns
+  // say what it was fitted from instead.
+  const bool part_fitting = ctx.model.method() == recognition::Method::parts;
+  if (part_fitting)
+    ImGui::TextDisabled(
+        "part fitting: ln weight = ln of the Eq 9.2 weight; parts, points: the region / part matches fitted "
+        "and "
+        "their regions' points (hover origin: which)");
+  else
+    ImGui::TextDisabled(
+        "weights as natural logs: ln weight = ln wt_cont + ln wt_free; 0 is weight 1, -1 is 0.37 (hover: "
+        "value)");
   // The table above, the lineage river of the same top-k below (when the panel is tall enough).
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float river_h = avail.y >= ImGui::GetFontSize() * 16 ? std::floor(avail.y * 0.42f) : 0.0f;
   if (!ImGui::BeginTable("##hypotheses", 11, flags, ImVec2(0.0f, river_h > 0 ? avail.y - river_h : 0.0f)))
     return;
   ImGui::TableSetupScrollFreeze(0, 1);
-  const char* headers[] = {"#",   "object", "ln weight", "ln wt_cont",  "ln wt_free",          "origin",
-                           "age", "ICP mm", "ICP deg",   "pose err mm", "ln weight over steps"};
-  for (const char* h : headers)
+  state.columns = nlohmann::json::array();
+  for (const char* h : part_fitting ? kPartFittingColumns : kColumns) {
     ImGui::TableSetupColumn(
         h, std::string(h) == "ln weight over steps" ? ImGuiTableColumnFlags_WidthStretch : 0);
+    state.columns.push_back(h);
+  }
   ImGui::TableHeadersRow();
   const std::size_t rows = std::min<std::size_t>(snap->hypotheses.size(), static_cast<std::size_t>(state.k));
   const std::int64_t truth_rank = metrics ? metrics->true_rank : -1;
@@ -129,11 +150,27 @@ void draw_hypotheses_panel(PanelContext& ctx) {
       ImGui::TextUnformatted(name.c_str());
     const LogWeights logs = log_weights(h.evaluation);
     ImGui::TableNextColumn();
-    log_weight_cell(logs.weight, h.evaluation.weight, "weight (Eq 5.1)");
-    ImGui::TableNextColumn();
-    log_weight_cell(logs.wt_cont, h.evaluation.wt_cont, "wt_cont (Eq 4.2 / 5.2)");
-    ImGui::TableNextColumn();
-    log_weight_cell(logs.wt_free, h.evaluation.wt_free, "wt_free (Eq 5.4)");
+    std::optional<FittedFrom> fitted;
+    if (part_fitting) {
+      log_weight_cell(logs.weight, h.evaluation.weight, "weight (Eq 9.2)");
+      fitted = fitted_from(ctx.model, snap->step, i);
+      ImGui::TableNextColumn();
+      if (fitted)
+        ImGui::Text("%zu", fitted->parts);
+      else
+        ImGui::TextDisabled("-");
+      ImGui::TableNextColumn();
+      if (fitted)
+        ImGui::Text("%d", fitted->points);
+      else
+        ImGui::TextDisabled("-");
+    } else {
+      log_weight_cell(logs.weight, h.evaluation.weight, "weight (Eq 5.1)");
+      ImGui::TableNextColumn();
+      log_weight_cell(logs.wt_cont, h.evaluation.wt_cont, "wt_cont (Eq 4.2 / 5.2)");
+      ImGui::TableNextColumn();
+      log_weight_cell(logs.wt_free, h.evaluation.wt_free, "wt_free (Eq 5.4)");
+    }
     ImGui::TableNextColumn();
     ImGui::TextUnformatted(recognition::to_string(h.origin));
     describe_part_fitting(ctx.model, snap->step, i);  // hover: the region / part matches it came from
@@ -150,6 +187,10 @@ void draw_hypotheses_panel(PanelContext& ctx) {
     state.shown_rows.push_back({{"rank", i + 1},
                                 {"object", i < snap->object_names.size() ? snap->object_names[i] : ""},
                                 {"pose_error_mm", error >= 0 ? nlohmann::json(error) : nlohmann::json()}});
+    if (fitted) {
+      state.shown_rows.back()["parts"] = fitted->parts;
+      state.shown_rows.back()["points"] = fitted->points;
+    }
     if (error >= 0)
       ImGui::Text("%.1f", error);
     else
@@ -171,8 +212,9 @@ void draw_hypotheses_panel(PanelContext& ctx) {
 
 nlohmann::json save_hypotheses_settings(PanelContext& ctx) {
   const auto& state = ctx.ui.panel_state<HypothesesPanelState>("hypotheses");
-  // "rows": what the table showed (rank, object, pose error in mm or null); not read back.
-  return {{"k", state.k}, {"rows", state.shown_rows}};
+  // "rows", "columns": what the table showed (rank, object, pose error in mm or null; for part fitting
+  // the parts and points it was fitted from) and its headers; not read back.
+  return {{"k", state.k}, {"rows", state.shown_rows}, {"columns", state.columns}};
 }
 
 void load_hypotheses_settings(PanelContext& ctx, const nlohmann::json& j) {

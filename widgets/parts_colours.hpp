@@ -5,19 +5,31 @@
 // viridis (contacts by step) and the other layer colours, so tests can find them in a rendered image.
 
 #include <array>
+#include <cmath>
 
 #include "widgets/colormap.hpp"
 
 namespace haptoscope::widgets {
 
-inline constexpr std::array<Rgb, 8> kRegionPalette = {{{0, 210, 210},
-                                                       {255, 80, 170},
-                                                       {255, 160, 0},
-                                                       {150, 110, 255},
-                                                       {160, 100, 50},
-                                                       {230, 255, 140},
-                                                       {20, 90, 255},
-                                                       {255, 140, 120}}};
+// Kept apart (colour_distance below, tests/widgets/test_parts_colours.cpp) from the 3-D Scene's "this
+// step" orange, the end points' red and green, the hypothesis / free-space blues, the ghost's white and
+// the Fig. 9.6 colours, and from each other.
+inline constexpr std::array<Rgb, 8> kRegionPalette = {{{0, 210, 210},    // cyan
+                                                       {255, 80, 170},   // pink
+                                                       {150, 110, 255},  // violet
+                                                       {255, 235, 80},   // yellow
+                                                       {0, 140, 120},    // teal
+                                                       {190, 255, 110},  // lime
+                                                       {255, 150, 255},  // light magenta
+                                                       {120, 120, 0}}};  // olive
+
+// How far apart two colours look: the "redmean" weighted RGB distance (0 .. about 765), a cheap
+// approximation of perceived difference. Region colours stay >= 150 from the highlight orange.
+[[nodiscard]] inline double colour_distance(const Rgb& a, const Rgb& b) {
+  const double r = 0.5 * (a[0] + b[0]);
+  const double dr = a[0] - b[0], dg = a[1] - b[1], db = a[2] - b[2];
+  return std::sqrt((2.0 + r / 256.0) * dr * dr + 4.0 * dg * dg + (2.0 + (255.0 - r) / 256.0) * db * db);
+}
 
 // The colour of region (cumulative edge) `id`; ids are stable, so a region keeps its colour.
 [[nodiscard]] inline Rgb region_colour(int id) {

@@ -31,6 +31,19 @@ std::string part_fitting_text(const ViewerModel& model, int step, std::size_t ra
   return text;
 }
 
+std::optional<FittedFrom> fitted_from(const ViewerModel& model, int step, std::size_t rank) {
+  if (model.method() != recognition::Method::parts) return std::nullopt;
+  const auto view = model.parts_run().at(step);
+  if (!view || rank >= view->out.objects.size()) return std::nullopt;
+  FittedFrom f;
+  for (const parts::FittedPart& p : view->out.objects[rank].parts) {
+    ++f.parts;
+    if (p.region >= 0 && static_cast<std::size_t>(p.region) < view->out.fitting_input.size())
+      f.points += view->out.fitting_input[static_cast<std::size_t>(p.region)].points;
+  }
+  return f;
+}
+
 void describe_part_fitting(const ViewerModel& model, int step, std::size_t rank) {
   if (!ImGui::IsItemHovered()) return;
   const std::string text = part_fitting_text(model, step, rank);
