@@ -247,15 +247,18 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
   std::unique_ptr<sim::RayCaster> caster;
   sim::Mesh world_mesh;
 
-  for (int t = 0; t < options.steps; ++t) {
-    if (!caster) {
-      world_mesh = transform_mesh(object, T_world_object);
-      caster = std::make_unique<sim::RayCaster>(world_mesh);
-    }
-    Rng strategy_rng(derive_seed(seed, kStrategy, static_cast<std::uint64_t>(t)));
-    const auto placement =
-        explorer.next(world_mesh, *caster, believed_cloud, T_world_object.translation(), strategy_rng);
-
+  // One exploration step's measurement from a wrist placement with the object in `world` (a ray
+  // caster over the object at its pose of this step): CloseFingers (single-pad presets: the pressed
+  // pad), the Tactile Images at the believed wrist pose, the free space; `contacts` counts the
+  // recorded pads' contact sensels.
+  struct Measured {
+    session::Step step;
+    Pose T_world_eef_true = Pose::Identity();
+    Cloud points;  // believed world frame, for WUC
+    int contacts = 0;
+  };
+  const auto measure = [&](int t, const Explorer::Placement& placement, const sim::RayCaster& world) {
+    Measured m;
     sim::GripperState start;
     start.base_rotation = placement.base_rotation;
     Rng sensel_rng(derive_seed(seed, kSensel, static_cast<std::uint64_t>(t)));
@@ -263,9 +266,9 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
     close_options.target_compression = 0.75;  // press to just below the signal peak (Fig. 3.4)
     close_options.distal_preshapes = kDistalPreshapes;
     // Tactile Images are recorded when CloseFingers completes (§3.6).
-    sim::GraspOutcome grasp = sim::close_fingers(gripper, start, *caster, placement.T_world_eef,
+    sim::GraspOutcome grasp = sim::close_fingers(gripper, start, world, placement.T_world_eef,
                                                  preset->sensel_noise, close_options, sensel_rng);
-    Pose T_world_eef_true = placement.T_world_eef;
+    m.T_world_eef_true = placement.T_world_eef;
     if (preset->single_contact_pad) {
       // Press the sensing pad onto the surface (sim/pad_press.hpp): the middle finger keeps its
       // closed angles, the other fingers open while the wrist moves and close again afterwards.
@@ -274,12 +277,12 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
       hand.proximal[f] = grasp.state.proximal[f];
       hand.distal[f] = grasp.state.distal[f];
       Rng press_rng(derive_seed(seed, kPadPress, static_cast<std::uint64_t>(t)));
-      if (const auto pressed = sim::press_pad(gripper, kSingleContactPadId, hand, *caster,
+      if (const auto pressed = sim::press_pad(gripper, kSingleContactPadId, hand, world,
                                               placement.T_world_eef, sim::PadPressOptions{}, press_rng)) {
-        T_world_eef_true = pressed->T_world_eef;
+        m.T_world_eef_true = pressed->T_world_eef;
         close_options.hold[f] = true;
         Rng pressed_sensel_rng(derive_seed(seed, kSensel, static_cast<std::uint64_t>(t)));
-        grasp = sim::close_fingers(gripper, pressed->state, *caster, T_world_eef_true, preset->sensel_noise,
+        grasp = sim::close_fingers(gripper, pressed->state, world, m.T_world_eef_true, preset->sensel_noise,
                                    close_options, pressed_sensel_rng);
       }
     }
@@ -287,13 +290,12 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
     // The robot records where it believes the wrist was: the EEF error enters the recorded poses,
     // not the true contact (METHOD.md §10).
     Rng eef_rng(derive_seed(seed, kEefError, static_cast<std::uint64_t>(t)));
-    const Pose T_world_eef_believed = sim::sample_eef_error(*preset, eef_rng) * T_world_eef_true;
+    const Pose T_world_eef_believed = sim::sample_eef_error(*preset, eef_rng) * m.T_world_eef_true;
 
-    session::Step step;
+    session::Step& step = m.step;
     step.index = t;
     step.action = placement.action;
     step.T_world_eef = T_world_eef_believed;
-    int contacts = 0;
     for (std::size_t k = 0; k < recorded_pads.size(); ++k) {
       sensor::TactileImage image = grasp.images[static_cast<std::size_t>(recorded_pads[k])];
       image.T_world_sensor = T_world_eef_believed * gripper.T_eef_pad(recorded_pads[k], grasp.state);
@@ -301,9 +303,9 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
       // The simulated pads have unit gains; the session's pads have calibration gains (§3.1).
       for (std::size_t j = 0; j < image.signals.size(); ++j)
         image.signals[j] = static_cast<float>(image.signals[j] * layout.gain[j]);
-      contacts += count_contacts(image, layout, sensor_model.contact_threshold);
+      m.contacts += count_contacts(image, layout, sensor_model.contact_threshold);
       const Cloud points = sensor::contact_points_world(image, layout, sensor_model);
-      believed_cloud.insert(believed_cloud.end(), points.begin(), points.end());
+      m.points.insert(m.points.end(), points.begin(), points.end());
       if (preset->single_contact_pad) {
         // Single-sensor free space (§8.6): rays behind every sensel's base, and through the foam of
         // the sensels the robot saw no contact on (from the measurement, not the simulation).
@@ -317,21 +319,18 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
     const Eigen::Isometry3f T_believed_f = T_world_eef_believed.cast<float>();
     step.free_space.points.reserve(grasp.swept_free_eef.size());
     for (const Eigen::Vector3f& p : grasp.swept_free_eef) step.free_space.points.push_back(T_believed_f * p);
+    step.valid = preset->movable ? m.contacts > kMovableMinContacts : m.contacts > 0;
+    return m;
+  };
 
-    step.valid = preset->movable ? contacts > kMovableMinContacts : contacts > 0;
-    const session::GroundTruthStep truth{T_world_object, T_world_eef_true};
-    if (Status appended = (*writer)->append_step(step, truth); !appended) return appended.error();
-
-    believed_cloud = geometry::voxel_grid_filter(believed_cloud, kCumulativeLeaf);
-    summary.steps += 1;
-    summary.valid_steps += step.valid ? 1 : 0;
-    summary.contact_points += contacts;
-    if (progress)
-      progress(StepReport{t, options.steps, step.valid, contacts,
-                          static_cast<int>(step.free_space.points.size()), step.action});
-
-    // Movable objects move between steps, but not after an invalid step (METHOD.md §7, §10).
-    if (preset->movable && step.valid) {
+  for (int t = 0; t < options.steps; ++t) {
+    // Movable objects (METHOD.md §7, §10, thesis §6.4): the object moves at every exploration step
+    // after the first, by N(0, sigma_t) per axis and N(0, sigma_r) per rotation axis about its origin,
+    // before the grasp, so the pads read it at its new pose; a step that turns out invalid (no more
+    // than 40 contact sensels) did not move it ("the object was not moved in this iteration"): the
+    // same grasp is simulated again with the object where it was, and that is what is recorded.
+    Pose T_world_object_before = T_world_object;
+    if (preset->movable && t > 0) {
       Rng motion_rng(derive_seed(seed, kObjectMotion, static_cast<std::uint64_t>(t)));
       const Pose motion =
           sim::sample_object_motion(options.motion_sigma_t, preset->motion_sigma_r, motion_rng);
@@ -341,6 +340,34 @@ Result<RecordSummary> record_session(const RecordOptions& options, const Progres
       T_world_object = moved;
       caster.reset();
     }
+    if (!caster) {
+      world_mesh = transform_mesh(object, T_world_object);
+      caster = std::make_unique<sim::RayCaster>(world_mesh);
+    }
+    Rng strategy_rng(derive_seed(seed, kStrategy, static_cast<std::uint64_t>(t)));
+    const auto placement =
+        explorer.next(world_mesh, *caster, believed_cloud, T_world_object.translation(), strategy_rng);
+    Measured m = measure(t, placement, *caster);
+    if (preset->movable && t > 0 && !m.step.valid) {
+      T_world_object = T_world_object_before;  // an invalid step does not move the object
+      world_mesh = transform_mesh(object, T_world_object);
+      caster = std::make_unique<sim::RayCaster>(world_mesh);
+      m = measure(t, placement, *caster);
+    }
+
+    session::Step& step = m.step;
+    const int contacts = m.contacts;
+    believed_cloud.insert(believed_cloud.end(), m.points.begin(), m.points.end());
+    const session::GroundTruthStep truth{T_world_object, m.T_world_eef_true};
+    if (Status appended = (*writer)->append_step(step, truth); !appended) return appended.error();
+
+    believed_cloud = geometry::voxel_grid_filter(believed_cloud, kCumulativeLeaf);
+    summary.steps += 1;
+    summary.valid_steps += step.valid ? 1 : 0;
+    summary.contact_points += contacts;
+    if (progress)
+      progress(StepReport{t, options.steps, step.valid, contacts,
+                          static_cast<int>(step.free_space.points.size()), step.action});
   }
   if (Status closed = (*writer)->close(); !closed) return closed.error();
   summary.mesh_warnings = loaded->report.warnings;

@@ -82,22 +82,51 @@ TEST_F(RecorderTest, GroundUsesSixPadsUnderwaterOne) {
   EXPECT_GT(water.steps[0].free_space.points.size(), 100u);
 }
 
-TEST_F(RecorderTest, MovableObjectMovesOnlyAfterValidSteps) {
+// METHOD.md §7, §10 (thesis §6.4): the object moves at every step after the first, before the grasp,
+// so the pads read it at the step's recorded pose; a step invalid at the moved pose (<= 40 contact
+// sensels) does not move it (simulated again where the object was; that may then be valid). The true
+// contacts' distance to the cube at the recorded pose is not bounded here: a Rotate-and-Touch grasp
+// from a wrist pose placed before the object moved can press the pads past the signal peak
+// (measured 4-11 mm at some steps; docs/accuracy.md, "Session 5: movable").
+TEST_F(RecorderTest, MovableObjectMovesAtValidStepsAndIsReadAtTheNewPose) {
   auto o = options("movable", "m.hsession", 8);
   o.motion_sigma_t = 0.02;
   const auto s = record_and_read(o);
   ASSERT_EQ(s.ground_truth.T_world_object.size(), 8u);
   EXPECT_EQ(s.sensors[0].rows, 27);  // hi-res by default
-  int moves = 0;
-  for (std::size_t t = 0; t + 1 < s.steps.size(); ++t) {
-    const bool moved =
-        !s.ground_truth.T_world_object[t].isApprox(s.ground_truth.T_world_object[t + 1], 1e-12);
-    if (!s.steps[t].valid) {
-      EXPECT_FALSE(moved) << "moved after invalid step " << t;
+  int moves = 0, valid = 0;
+  for (std::size_t t = 0; t < s.steps.size(); ++t) {
+    const auto& T = s.ground_truth.T_world_object;
+    std::size_t contacts = 0;
+    double on_now = 0.0, on_before = 0.0;
+    for (std::size_t k = 0; k < s.steps[t].images.size(); ++k) {
+      const auto& image = s.steps[t].images[k];
+      sensor::TactileImage truth = image;
+      truth.T_world_sensor = session::true_sensor_pose(s, t, image);
+      const auto pts = sensor::contact_points_world(truth, s.sensors[k], {});
+      contacts += pts.size();
+      // Distance of the true contact to the cube's surface (|max-norm - half side| in the object
+      // frame) at this step's recorded pose and at the step before's.
+      for (const auto& p : pts) {
+        on_now += std::abs((T[t].inverse() * p).cwiseAbs().maxCoeff() - 0.04);
+        if (t > 0) on_before += std::abs((T[t - 1].inverse() * p).cwiseAbs().maxCoeff() - 0.04);
+      }
     }
-    moves += moved ? 1 : 0;
+    EXPECT_EQ(s.steps[t].valid, contacts > 40u) << "step " << t << ": " << contacts << " contact sensels";
+    valid += s.steps[t].valid ? 1 : 0;
+    if (t == 0) continue;
+    const bool moved = !T[t].isApprox(T[t - 1], 1e-12);
+    if (!s.steps[t].valid) {
+      EXPECT_FALSE(moved) << "an invalid step moved the object: step " << t;
+    }
+    if (moved) {
+      ++moves;
+      // The pads read the object at the step's recorded pose, not where it was before the step.
+      EXPECT_LT(on_now, on_before) << "step " << t << " read at the old pose";
+    }
   }
   EXPECT_GT(moves, 0);
+  EXPECT_GT(valid, 2);
 }
 
 TEST_F(RecorderTest, EefErrorIsInTheBelievedPoseNotInTheContact) {
