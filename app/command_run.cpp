@@ -23,16 +23,9 @@ namespace {
 
 using recognition::Method;
 
-const std::vector<FlagSpec> kRunFlags = [] {
-  std::vector<FlagSpec> flags = {
-      {"db", true, "DB: the object database (required)"},
-  };
-  for (const FlagSpec& f : recognition_flag_specs()) flags.push_back(f);
-  for (const FlagSpec& f :
-       run_output_flag_specs("K: hypotheses listed per step (text: under each step line; JSON: default all)"))
-    flags.push_back(f);
-  return flags;
-}();
+const std::vector<FlagSpec> kRunFlags =
+    run_flag_specs("DB: the object database (required)",
+                   "K: hypotheses listed per step (text: under each step line; JSON: default all)");
 
 constexpr const char* kSynopsis =
     "haptoscope run SESSION --db DB [--method batch-ransac|batch-ransac-icp|bricpsf|bricpsf-movable] "

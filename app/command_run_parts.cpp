@@ -22,14 +22,9 @@ namespace haptoscope::app {
 
 namespace {
 
-const std::vector<FlagSpec> kPartsFlags = [] {
-  std::vector<FlagSpec> flags = {{"db", true, "DB: the object database, built with --parts (required)"}};
-  for (const FlagSpec& f : recognition_flag_specs()) flags.push_back(f);
-  for (const FlagSpec& f :
-       run_output_flag_specs("K: object hypotheses listed per step (default: JSON all, text 0)"))
-    flags.push_back(f);
-  return flags;
-}();
+const std::vector<FlagSpec> kPartsFlags =
+    run_flag_specs("DB: the object database, built with --parts (required)",
+                   "K: object hypotheses listed per step (default: JSON all, text 0)");
 
 constexpr const char* kSynopsis =
     "haptoscope run SESSION --db DB --method parts [--params FILE.json] [--set name=value]... "

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "app/recognition_args.hpp"
+
 namespace haptoscope::app {
 
 std::vector<FlagSpec> run_output_flag_specs(const char* top_help) {
@@ -11,6 +13,13 @@ std::vector<FlagSpec> run_output_flag_specs(const char* top_help) {
       {"json", false, "print one JSON object instead of text"},
       {"help", false, "this text"},
   };
+}
+
+std::vector<FlagSpec> run_flag_specs(const char* db_help, const char* top_help) {
+  std::vector<FlagSpec> flags = {{"db", true, db_help}};
+  for (const FlagSpec& f : recognition_flag_specs()) flags.push_back(f);
+  for (const FlagSpec& f : run_output_flag_specs(top_help)) flags.push_back(f);
+  return flags;
 }
 
 Result<RunOutputArgs> run_output_args_from(const ParsedArgs& a) {

@@ -1,6 +1,7 @@
 #pragma once
-// The output flags `run` and `run --method parts` share (--top K, --seed S, --json, --help), parsed
-// in one place so both accept and refuse the same input, and the JSON of a pose they print.
+// The flags `run` and `run --method parts` share (--db, the recognition flags, --top K, --seed S,
+// --json, --help), parsed in one place so both accept and refuse the same input, and the JSON of a
+// pose they print.
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -21,6 +22,10 @@ struct RunOutputArgs {
 
 // --top (described by `top_help`), --seed, --json, --help, in the order the commands print them.
 [[nodiscard]] std::vector<FlagSpec> run_output_flag_specs(const char* top_help);
+
+// Every flag of a run command: --db (described by `db_help`), the recognition flags
+// (recognition_flag_specs) and the output flags above.
+[[nodiscard]] std::vector<FlagSpec> run_flag_specs(const char* db_help, const char* top_help);
 
 // Errors name the flag and what it expects, e.g. "--top: expected 1..100000, got 0".
 [[nodiscard]] Result<RunOutputArgs> run_output_args_from(const ParsedArgs& a);

@@ -4,15 +4,12 @@
 #include <gtest/gtest.h>
 
 #include "core/features/tactile_feature_cloud.hpp"
+#include "tests/features/fpfh_test_util.hpp"
 
 namespace haptoscope::features {
 namespace {
 
-Fpfh constant(float v) {
-  Fpfh f;
-  f.fill(v);
-  return f;
-}
+using testing::constant_fpfh;
 
 TEST(TactileFeatureCloud, Eq91IsTheRunningMeanOfEveryImageThatSawThePoint) {
   TactileFeatureCloud cloud(0.005);
@@ -21,7 +18,7 @@ TEST(TactileFeatureCloud, Eq91IsTheRunningMeanOfEveryImageThatSawThePoint) {
   const std::vector<float> seen = {2.0f, 4.0f, 9.0f};
   for (std::size_t k = 0; k < seen.size(); ++k) {
     TactileImageFeatures img{
-        {p + Eigen::Vector3d(0.001 * static_cast<double>(k), 0, 0)}, {constant(seen[k])}, {true}};
+        {p + Eigen::Vector3d(0.001 * static_cast<double>(k), 0, 0)}, {constant_fpfh(seen[k])}, {true}};
     EXPECT_EQ(cloud.add(img), k == 0 ? 1u : 0u);
   }
   Fpfh ramp;
@@ -36,10 +33,10 @@ TEST(TactileFeatureCloud, Eq91IsTheRunningMeanOfEveryImageThatSawThePoint) {
 
 TEST(TactileFeatureCloud, PointsFartherThanTheLeafAreAppendedAndBorderSenselsUpdateNothing) {
   TactileFeatureCloud cloud(0.005);
-  cloud.add(TactileImageFeatures{{Eigen::Vector3d::Zero()}, {constant(1.0f)}, {true}});
+  cloud.add(TactileImageFeatures{{Eigen::Vector3d::Zero()}, {constant_fpfh(1.0f)}, {true}});
   // 6 mm away: a new point; 4 mm away but a border sensel: ignored.
   EXPECT_EQ(cloud.add(TactileImageFeatures{{Eigen::Vector3d(0.006, 0, 0), Eigen::Vector3d(0, 0.004, 0)},
-                                           {constant(5.0f), constant(100.0f)},
+                                           {constant_fpfh(5.0f), constant_fpfh(100.0f)},
                                            {true, false}}),
             1u);
   ASSERT_EQ(cloud.size(), 2u);

@@ -6,30 +6,27 @@
 #include <stdexcept>
 
 #include "core/features/tactile_feature_fusion.hpp"
+#include "tests/features/fpfh_test_util.hpp"
 
 namespace haptoscope::features {
 namespace {
 
-Fpfh constant(float v) {
-  Fpfh f;
-  f.fill(v);
-  return f;
-}
+using testing::constant_fpfh;
 
 TEST(TactileFeatureFusion, Eq91RunningMeanOnHandComputedCases) {
   // counter 0: the feature becomes the observation.
-  Fpfh f = constant(123.0f);
-  running_mean_update(f, 0, constant(6.0f));
+  Fpfh f = constant_fpfh(123.0f);
+  running_mean_update(f, 0, constant_fpfh(6.0f));
   EXPECT_FLOAT_EQ(f[0], 6.0f);
   // counter 1: (1 * 6 + 12) / 2 = 9; counter 2: (2 * 9 + 0) / 3 = 6; counter 3: (3 * 6 + 10) / 4 = 7.
-  running_mean_update(f, 1, constant(12.0f));
+  running_mean_update(f, 1, constant_fpfh(12.0f));
   EXPECT_FLOAT_EQ(f[5], 9.0f);
-  running_mean_update(f, 2, constant(0.0f));
+  running_mean_update(f, 2, constant_fpfh(0.0f));
   EXPECT_FLOAT_EQ(f[17], 6.0f);
-  running_mean_update(f, 3, constant(10.0f));
+  running_mean_update(f, 3, constant_fpfh(10.0f));
   for (int b = 0; b < kFpfhSize; ++b) EXPECT_FLOAT_EQ(f[b], 7.0f) << "bin " << b;  // = mean(6, 12, 0, 10)
   // Bins are independent: a ramp observation after a constant one gives (4 + b) / 2 per bin.
-  Fpfh g = constant(4.0f);
+  Fpfh g = constant_fpfh(4.0f);
   Fpfh ramp;
   for (int b = 0; b < kFpfhSize; ++b) ramp[b] = static_cast<float>(b);
   running_mean_update(g, 1, ramp);
@@ -40,11 +37,11 @@ TEST(TactileFeatureFusion, EachPointIsTheMeanOfTheImagesThatObservedIt) {
   TactileFeatureFusion fusion;
   fusion.resize(3);
   // Image 1 sees point 0 with one sensel (2) and point 1 with two sensels (4 and 8: one observation, 6).
-  fusion.add_image({0, 1, 1}, {constant(2.0f), constant(4.0f), constant(8.0f)}, {0, 0, 0});
+  fusion.add_image({0, 1, 1}, {constant_fpfh(2.0f), constant_fpfh(4.0f), constant_fpfh(8.0f)}, {0, 0, 0});
   // Image 2 sees point 0 (5) and point 1 (3); image 3 sees point 0 (11) and grows the cloud to 4 points.
-  fusion.add_image({0, 1}, {constant(5.0f), constant(3.0f)}, {0, 0});
+  fusion.add_image({0, 1}, {constant_fpfh(5.0f), constant_fpfh(3.0f)}, {0, 0});
   fusion.resize(4);
-  fusion.add_image({0, 3}, {constant(11.0f), constant(1.0f)}, {0, 0});
+  fusion.add_image({0, 3}, {constant_fpfh(11.0f), constant_fpfh(1.0f)}, {0, 0});
   ASSERT_EQ(fusion.size(), 4u);
   EXPECT_EQ(fusion.counters(), (std::vector<int>{3, 2, 0, 1}));
   EXPECT_FLOAT_EQ(fusion.features()[0][0], (2.0f + 5.0f + 11.0f) / 3.0f);
@@ -58,15 +55,15 @@ TEST(TactileFeatureFusion, EachPointIsTheMeanOfTheImagesThatObservedIt) {
 TEST(TactileFeatureFusion, BorderSenselsAndUnfusedPointsUpdateNothing) {
   TactileFeatureFusion fusion;
   fusion.resize(2);
-  fusion.add_image({0, 1, -1}, {constant(2.0f), constant(50.0f), constant(70.0f)}, {0, 1, 0});
+  fusion.add_image({0, 1, -1}, {constant_fpfh(2.0f), constant_fpfh(50.0f), constant_fpfh(70.0f)}, {0, 1, 0});
   EXPECT_EQ(fusion.counters(), (std::vector<int>{1, 0}));
   EXPECT_FLOAT_EQ(fusion.features()[1][0], 0.0f);  // only a border sensel saw it
   // A border sensel beside an interior one of the same image in the same point: only the interior counts.
-  fusion.add_image({0, 0}, {constant(4.0f), constant(1000.0f)}, {0, 1});
+  fusion.add_image({0, 0}, {constant_fpfh(4.0f), constant_fpfh(1000.0f)}, {0, 1});
   EXPECT_EQ(fusion.counters()[0], 2);
   EXPECT_FLOAT_EQ(fusion.features()[0][0], 3.0f);
   EXPECT_THROW(fusion.add_image({0}, {}, {0}), std::invalid_argument);
-  EXPECT_THROW(fusion.add_image({5}, {constant(1.0f)}, {0}), std::invalid_argument);
+  EXPECT_THROW(fusion.add_image({5}, {constant_fpfh(1.0f)}, {0}), std::invalid_argument);
 }
 
 TEST(TactileFeatureFusion, ImageBorderIsTheFirstAndLastRowAndColumn) {

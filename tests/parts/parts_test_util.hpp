@@ -1,6 +1,6 @@
 #pragma once
-// Helpers for the parts tests: a closed cylinder mesh (two rims = two independent edges) and a
-// synthetic part database built from plain part records.
+// Helpers for the parts tests: a closed cylinder mesh (two rims = two independent edges), a synthetic
+// part database built from plain part records, and one straight edge with a cloud around it.
 
 #include <cmath>
 #include <fstream>
@@ -9,6 +9,7 @@
 
 #include "core/database/database.hpp"
 #include "core/parts/part_database.hpp"
+#include "core/parts/regions.hpp"
 #include "core/sim/mesh.hpp"
 
 namespace haptoscope::parts::testing {
@@ -55,6 +56,31 @@ inline geometry::Cloud plane_patch(double sx, double sy, double step) {
   for (double x = -sx / 2; x <= sx / 2 + 1e-12; x += step)
     for (double y = -sy / 2; y <= sy / 2 + 1e-12; y += step) c.emplace_back(x, y, 0.0);
   return c;
+}
+
+// One straight cumulative edge along x (21 points 2 mm apart, an end point at each end) and a 60-point
+// cloud along it, point i at x = 1 mm * i: every third point 2 mm from the edge, the others 5 cm away,
+// so that one region segments the near ones. With the region parameters that make it a region.
+struct StraightEdgeScene {
+  mapping::CumulativeEdges edges;
+  geometry::Cloud cloud;
+  RegionParams params;
+};
+
+inline StraightEdgeScene straight_edge_scene() {
+  StraightEdgeScene s;
+  sensor::TactileEdge3d e;
+  for (int i = 0; i <= 20; ++i) {
+    e.points.emplace_back(0.002 * i, 0.0, 0.0);
+    e.sensels.push_back(i);
+  }
+  e.end_points.push_back({0, e.points.front(), Eigen::Vector3d(-1, 0, 0), false});
+  e.end_points.push_back({20, e.points.back(), Eigen::Vector3d(1, 0, 0), false});
+  s.edges.add({e}, 0);
+  for (int i = 0; i < 60; ++i) s.cloud.emplace_back(0.001 * i, i % 3 == 0 ? 0.002 : 0.05, 0.0);
+  s.params.min_edge_points = 1;
+  s.params.min_region_points = 1;
+  return s;
 }
 
 }  // namespace haptoscope::parts::testing

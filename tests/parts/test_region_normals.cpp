@@ -5,31 +5,18 @@
 #include <gtest/gtest.h>
 
 #include "core/parts/regions.hpp"
+#include "tests/parts/parts_test_util.hpp"
 
 namespace haptoscope::parts {
 namespace {
 
 TEST(RegionNormals, RegionsCarryTheNormalsOfTheirPoints) {
-  mapping::CumulativeEdges edges;
-  sensor::TactileEdge3d e;
-  for (int i = 0; i <= 20; ++i) {
-    e.points.emplace_back(0.002 * i, 0.0, 0.0);
-    e.sensels.push_back(i);
-  }
-  e.end_points.push_back({0, e.points.front(), Eigen::Vector3d(-1, 0, 0), false});
-  e.end_points.push_back({20, e.points.back(), Eigen::Vector3d(1, 0, 0), false});
-  edges.add({e}, 0);
-  geometry::Cloud cloud;
+  const testing::StraightEdgeScene scene = testing::straight_edge_scene();
   std::vector<Eigen::Vector3d> normals;
-  for (int i = 0; i < 60; ++i) {  // every third point near the edge, the others 5 cm away
-    cloud.emplace_back(0.001 * i, i % 3 == 0 ? 0.002 : 0.05, 0.0);
+  for (int i = 0; i < 60; ++i)
     normals.push_back(Eigen::AngleAxisd(0.01 * i, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ());
-  }
-  RegionParams rp;
-  rp.min_edge_points = 1;
-  rp.min_region_points = 1;
-  RegionTracker tracker(rp);
-  const std::vector<Region> regions = tracker.update(edges, cloud, nullptr, &normals);
+  RegionTracker tracker(scene.params);
+  const std::vector<Region> regions = tracker.update(scene.edges, scene.cloud, nullptr, &normals);
   ASSERT_EQ(regions.size(), 1u);
   const Region& r = regions.front();
   ASSERT_GE(r.points.size(), 15u);  // the near points (the edge is voxel-filtered at 2 mm)
@@ -41,8 +28,8 @@ TEST(RegionNormals, RegionsCarryTheNormalsOfTheirPoints) {
   }
   // Normals of another size than the cloud are not used.
   normals.pop_back();
-  RegionTracker other(rp);
-  const std::vector<Region> without = other.update(edges, cloud, nullptr, &normals);
+  RegionTracker other(scene.params);
+  const std::vector<Region> without = other.update(scene.edges, scene.cloud, nullptr, &normals);
   ASSERT_EQ(without.size(), 1u);
   EXPECT_TRUE(without.front().normals.empty());
 }

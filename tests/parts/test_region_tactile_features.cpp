@@ -6,38 +6,20 @@
 
 #include "core/parts/region_filter.hpp"
 #include "core/parts/regions.hpp"
+#include "tests/features/fpfh_test_util.hpp"
 #include "tests/parts/parts_test_util.hpp"
 
 namespace haptoscope::parts {
 namespace {
 
-features::Fpfh constant(float v) {
-  features::Fpfh f;
-  f.fill(v);
-  return f;
-}
+using features::testing::constant_fpfh;
 
 TEST(RegionTactileFeatures, RegionsCarryTheFeaturesOfTheirPoints) {
-  mapping::CumulativeEdges edges;
-  sensor::TactileEdge3d e;
-  for (int i = 0; i <= 20; ++i) {
-    e.points.emplace_back(0.002 * i, 0.0, 0.0);
-    e.sensels.push_back(i);
-  }
-  e.end_points.push_back({0, e.points.front(), Eigen::Vector3d(-1, 0, 0), false});
-  e.end_points.push_back({20, e.points.back(), Eigen::Vector3d(1, 0, 0), false});
-  edges.add({e}, 0);
-  geometry::Cloud cloud;
+  const testing::StraightEdgeScene scene = testing::straight_edge_scene();
   std::vector<features::Fpfh> feats;
-  for (int i = 0; i < 60; ++i) {  // every third point near the edge, the others 5 cm away
-    cloud.emplace_back(0.001 * i, i % 3 == 0 ? 0.002 : 0.05, 0.0);
-    feats.push_back(constant(static_cast<float>(i)));
-  }
-  RegionParams rp;
-  rp.min_edge_points = 1;
-  rp.min_region_points = 1;
-  RegionTracker tracker(rp);
-  const std::vector<Region> regions = tracker.update(edges, cloud, &feats);
+  for (int i = 0; i < 60; ++i) feats.push_back(constant_fpfh(static_cast<float>(i)));
+  RegionTracker tracker(scene.params);
+  const std::vector<Region> regions = tracker.update(scene.edges, scene.cloud, &feats);
   ASSERT_EQ(regions.size(), 1u);
   const Region& r = regions[0];
   ASSERT_EQ(r.features.size(), r.points.size());
@@ -48,8 +30,8 @@ TEST(RegionTactileFeatures, RegionsCarryTheFeaturesOfTheirPoints) {
     EXPECT_EQ(i % 3, 0);
     EXPECT_FLOAT_EQ(r.features[k][0], static_cast<float>(i));
   }
-  RegionTracker plain(rp);
-  EXPECT_TRUE(plain.update(edges, cloud).front().features.empty());  // no features given
+  RegionTracker plain(scene.params);
+  EXPECT_TRUE(plain.update(scene.edges, scene.cloud).front().features.empty());  // no features given
 }
 
 TEST(RegionTactileFeatures, RegionFilterTakesTheRegionFeaturesWhenSwitchedOn) {
@@ -61,14 +43,14 @@ TEST(RegionTactileFeatures, RegionFilterTakesTheRegionFeaturesWhenSwitchedOn) {
   rec.dense_points = testing::plane_patch(0.04, 0.02, 0.004);
   rec.sparse_points = testing::plane_patch(0.04, 0.02, 0.01);
   rec.edge_points = {Eigen::Vector3d(-0.02, 0, 0), Eigen::Vector3d(0.02, 0, 0)};
-  rec.features.assign(rec.sparse_points.size(), constant(1.0f));
+  rec.features.assign(rec.sparse_points.size(), constant_fpfh(1.0f));
   auto db = make_part_database(objects, {rec});
   ASSERT_TRUE(db) << db.error().message;
   geometry::Cloud region;
   const geometry::Pose T = geometry::pose_from_xyz_rpy(0.1, 0.0, 0.05, 0.2, 0.0, 0.5);
   for (const auto& p : rec.dense_points) region.push_back(T * p);  // 4 mm: normals and FPFH of its own
-  const std::vector<features::Fpfh> zeros(region.size(), constant(0.0f));
-  const std::vector<features::Fpfh> ones(region.size(), constant(1.0f));
+  const std::vector<features::Fpfh> zeros(region.size(), constant_fpfh(0.0f));
+  const std::vector<features::Fpfh> ones(region.size(), constant_fpfh(1.0f));
   const auto hypotheses = [&](bool tactile, const std::vector<features::Fpfh>& f) {
     recognition::RecognitionParams p = PartsParams{}.filter;
     p.tactile_image_features = tactile;
