@@ -31,6 +31,16 @@ void note_drawn_window(ViewerUi::DrawnWindow& drawn, const char* panel) {
   drawn = {pos.x, pos.y, size.x, size.y, panel};
 }
 
+// For scripted input (moving and resizing windows in tests): the title bar of a window that has one
+// ("window.<first panel>.title") and its bottom-right resize grip ("window.<first panel>.grip").
+void note_window_handles(const char* first_panel, bool title_bar) {
+  const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+  const std::string name = std::string("window.") + first_panel;
+  if (title_bar) note_rect(name + ".title", {pos.x, pos.y, pos.x + size.x, pos.y + ImGui::GetFrameHeight()});
+  const float grip = ImGui::GetFontSize() * 0.8f;
+  note_rect(name + ".grip", {pos.x + size.x - grip, pos.y + size.y - grip, pos.x + size.x, pos.y + size.y});
+}
+
 bool pressed(ImGuiKey key, bool repeat = true) {
   return ImGui::IsKeyPressed(ImGui::GetKeyIndex(key), repeat);
 }
@@ -133,13 +143,20 @@ FrameResult draw_menu(ViewerModel& model, ViewerUi& ui, float& menu_height) {
       ImGui::EndMenu();
     }
     draw_annotation_edit_menu(model);
-    if (ImGui::BeginMenu("View")) {
+    const bool view_menu = ImGui::BeginMenu("View");
+    note_item("menu.view");
+    if (view_menu) {
       for (const PanelInfo& p : panels()) {
         bool& open = ui.open.try_emplace(p.name, true).first->second;
         ImGui::MenuItem(p.title, nullptr, &open);
+        note_item(std::string("menu.view.panel.") + p.name);
       }
       ImGui::Separator();
-      if (ImGui::MenuItem("Reset layout")) ui.reset_layout = true;
+      if (ImGui::MenuItem("Reset layout")) {  // every panel open again, each window at its default rect
+        ui.reset_layout = true;
+        for (const PanelInfo& p : panels()) ui.open[p.name] = true;
+      }
+      note_item("menu.view.reset_layout");
       ImGui::EndMenu();
     }
     draw_stale_results_indicator(model);
@@ -183,7 +200,10 @@ FrameResult draw_viewer_frame(ViewerModel& model, ViewerUi& ui) {
   float menu_height = 0.0f;
   result = draw_menu(model, ui, menu_height);
   const float work_w = io.DisplaySize.x, work_h = std::max(1.0f, io.DisplaySize.y - menu_height);
-  const ImGuiCond cond = ui.headless || ui.reset_layout ? ImGuiCond_Always : ImGuiCond_FirstUseEver;
+  // Headless figures place every window at its default rect (or the recipe's) each frame; the GUI (and a
+  // headless run with a layout file) only where the layout file has none, or on Reset layout.
+  const bool fixed_layout = ui.headless && !ui.persisted_layout;
+  const ImGuiCond cond = fixed_layout || ui.reset_layout ? ImGuiCond_Always : ImGuiCond_FirstUseEver;
   // Open panels grouped by slot (rect): one window per slot, tabs when several share it.
   std::vector<std::vector<const PanelInfo*>> groups;
   for (const PanelInfo& p : panels()) {
@@ -198,7 +218,7 @@ FrameResult draw_viewer_frame(ViewerModel& model, ViewerUi& ui) {
   for (const auto& group : groups) {
     const PanelRect& r = group.front()->rect;
     const auto recorded =
-        ui.headless ? ui.recorded_windows.find(group.front()->name) : ui.recorded_windows.end();
+        fixed_layout ? ui.recorded_windows.find(group.front()->name) : ui.recorded_windows.end();
     if (recorded != ui.recorded_windows.end()) {  // a figure recipe of a GUI layout
       const ViewerUi::DrawnWindow& w = recorded->second;
       ImGui::SetNextWindowPos(ImVec2(w.x * ui.scale, w.y * ui.scale), cond);
@@ -211,6 +231,7 @@ FrameResult draw_viewer_frame(ViewerModel& model, ViewerUi& ui) {
     if (group.size() == 1) {
       const PanelInfo& p = *group.front();
       if (ImGui::Begin(p.title, &ui.open[p.name], ImGuiWindowFlags_NoCollapse)) {
+        note_window_handles(p.name, true);
         note_drawn_content(ui, p.name);
         p.draw(ctx);
       }
@@ -219,10 +240,12 @@ FrameResult draw_viewer_frame(ViewerModel& model, ViewerUi& ui) {
       continue;
     }
     const std::string id = std::string("###slot_") + group.front()->name;
-    if (ImGui::Begin(id.c_str(), nullptr, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar) &&
-        ImGui::BeginTabBar("##tabs", ImGuiTabBarFlags_Reorderable)) {
+    const bool shown =
+        ImGui::Begin(id.c_str(), nullptr, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar);
+    if (shown) note_window_handles(group.front()->name, false);
+    if (shown && ImGui::BeginTabBar("##tabs", ImGuiTabBarFlags_Reorderable)) {
       for (const PanelInfo* p : group) {
-        bool prefer = (ui.headless || ui.reset_layout) && p->preferred && p->preferred(model);
+        bool prefer = (fixed_layout || ui.reset_layout) && p->preferred && p->preferred(model);
         if (recorded != ui.recorded_windows.end()) prefer = recorded->second.tab == p->name;
         if (ImGui::BeginTabItem(p->title, &ui.open[p->name], prefer ? ImGuiTabItemFlags_SetSelected : 0)) {
           note_drawn_content(ui, p->name);

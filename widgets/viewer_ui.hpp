@@ -21,8 +21,11 @@ struct ExportChoice {
 };
 
 struct ViewerUi {
-  float scale = 1.0f;         // 1, 2, 4: fonts, paddings and point sizes are multiplied by it
-  bool headless = false;      // OSMesa / EGL: fixed layout every frame, no ini file
+  float scale = 1.0f;     // 1, 2, 4: fonts, paddings and point sizes are multiplied by it
+  bool headless = false;  // OSMesa / EGL: fixed layout every frame, no ini file (unless persisted_layout)
+  // Headless with a layout file (render --layout FILE): windows placed, moved and resized as in the GUI,
+  // the file read at the start and written at the end (tests of Reset layout).
+  bool persisted_layout = false;
   std::string only_panel;     // non-empty: draw only this panel, filling the display (render --panel)
   bool reset_layout = false;  // place every panel at its default rect on the next frame
   bool playing = false;       // Timeline play

@@ -41,7 +41,9 @@ void map_keys_like_glfw(ImGuiIO& io) {
 }
 
 struct HeadlessGui {  // ImGui context and renderer for the lifetime of one render
-  HeadlessGui(float scale) { widgets::create_imgui_context({scale, ""}); }
+  HeadlessGui(float scale, const std::string& layout_file) {
+    widgets::create_imgui_context({scale, layout_file});
+  }
   ~HeadlessGui() {
     if (renderer) widgets::shutdown_gl_renderer();
     widgets::destroy_imgui_context();
@@ -80,7 +82,7 @@ Result<RenderOutcome> render_recipe(RenderRequest request) {
   const int width = recipe.width * recipe.scale, height = recipe.height * recipe.scale;
   auto context = create_headless_context(width, height);
   if (!context) return context.error();
-  HeadlessGui gui(static_cast<float>(recipe.scale));
+  HeadlessGui gui(static_cast<float>(recipe.scale), request.layout_file);  // the layout is written at its end
   if (Status s = widgets::init_gl_renderer(); !s) return s.error();
   gui.renderer = true;
   ImGuiIO& io = ImGui::GetIO();
@@ -119,6 +121,7 @@ Result<RenderOutcome> render_recipe(RenderRequest request) {
   auto ui = std::make_unique<widgets::ViewerUi>();
   ui->scale = static_cast<float>(recipe.scale);
   ui->headless = true;
+  ui->persisted_layout = !request.layout_file.empty();
   if (recipe.panel != "window") ui->only_panel = recipe.panel;
   // File > Export figure in a script: the recipe the GUI would render, written to <out folder>/exports/.
   ui->export_figure = [&](const widgets::ExportChoice& choice) {

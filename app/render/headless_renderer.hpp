@@ -27,6 +27,9 @@ struct RenderRequest {
   bool check_hashes = false;      // the session and database must match the recipe's hashes (figure)
   bool write_recipe = true;       // the recipe beside the PNG
   std::string input_script = {};  // non-empty: JSON input actions played first (widgets/input_script.hpp)
+  // Non-empty: the window layout file (imgui.ini format), read at the start and written at the end, the
+  // windows placed by it as in the GUI (ViewerUi::persisted_layout) instead of the fixed default layout.
+  std::string layout_file = {};
 };
 
 [[nodiscard]] Result<RenderOutcome> render_recipe(RenderRequest request);

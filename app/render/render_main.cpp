@@ -43,6 +43,9 @@ const std::vector<FlagSpec> kRenderFlags = {
      "FILE.png: the image; its recipe is written to FILE.json (required). --panel plots also takes "
      "FILE.pdf or FILE.eps (vector charts, their data in FILE.csv beside) or FILE.csv (the data alone)"},
     {"input", true, "SCRIPT.json: input actions played before the image is taken (widgets/input_script.hpp)"},
+    {"layout", true,
+     "FILE.ini: the window layout is read from and written back to FILE as the GUI does with imgui.ini "
+     "(windows move and resize, Reset layout), instead of the fixed default layout"},
     {"gl", true, "osmesa|egl: the headless GL provider (default osmesa, or $HAPTOSCOPE_GL); same images"},
     {"help", false, "this text"},
 };
@@ -99,8 +102,9 @@ Result<FigureRecipe> recipe_from_args(const haptoscope::app::ParsedArgs& a) {
     return Error{"--size x --scale: at most 16384 pixels per side"};
   if (auto m = a.get("method"))
     if (!rec::parse_method(*m, r.method))
-      return Error{"--method: expected batch-ransac, batch-ransac-icp, bricpsf, bricpsf-movable or parts, got \"" +
-                   *m + "\""};
+      return Error{
+          "--method: expected batch-ransac, batch-ransac-icp, bricpsf, bricpsf-movable or parts, got \"" +
+          *m + "\""};
   // parts: the region filters' defaults (docs/parts.md), as `haptoscope run --method parts`.
   if (r.method == rec::Method::parts) r.params = haptoscope::parts::PartsParams{}.filter;
   if (auto file = a.get("params")) {
@@ -165,6 +169,7 @@ int run_render(const std::vector<std::string>& args) {
   haptoscope::app::RenderRequest request{*recipe, *out};
   request.session_method = !parsed->has("method");
   if (auto script = parsed->get("input")) request.input_script = *script;
+  if (auto layout = parsed->get("layout")) request.layout_file = *layout;
   return report(haptoscope::app::render_recipe(std::move(request)));
 }
 
