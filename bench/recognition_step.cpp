@@ -13,9 +13,12 @@
 //
 //   bench_recognition_step [--steps N] [--baseline-steps K] [--object NAME] [--seed S]
 //                          [--objects M] [--ours-only] [--dump FILE] [--db DB] [--session FILE]
+//                          [--check-identical] [--icp-stats]
 //
 // --db / --session use an existing database / session file instead of the cached build / a new
 // recording (--steps then caps the steps run).
+// --icp-stats runs ours once more with every ICP iteration traced and prints iterations, pose change
+// and point motion per iteration, correspondence distances, and what other stopping rules would save.
 // --dump writes our ranked hypotheses of every step (id, object, log weight and pose as exact hex
 // floats) to FILE: two builds that must give identical results are compared with `cmp`.
 //
@@ -37,6 +40,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -137,7 +141,10 @@ class PclOps final : public recognition::HypothesisOps {
     icp.setSearchMethodTarget(o.search, true);  // the object's tree, built once (kind to the baseline)
     icp.setMaximumIterations(params.max_iterations);
     icp.setMaxCorrespondenceDistance(params.max_correspondence_distance);
-    icp.setTransformationEpsilon(params.convergence * params.convergence);  // PCL compares |t|^2
+    // Our rule stops when no point moved more than params.convergence (icp.hpp); PCL's nearest rule
+    // stops when an iteration's translation is below it (|t|^2 <= epsilon) and its rotation angle
+    // below about sqrt(2 epsilon) (cos >= 1 - epsilon).
+    icp.setTransformationEpsilon(params.convergence * params.convergence);
     PclCloud aligned;
     icp.align(aligned);
     // F maps the object-frame source onto the object: T_object_world' = F T_object_world, so
@@ -182,6 +189,129 @@ class ReferenceOps final : public recognition::HypothesisOps {
     return recognition::align_icp(source_world, db.objects[static_cast<std::size_t>(object)].fine_tree,
                                   T_initial, params);
   }
+};
+
+double percentile(std::vector<double> v, double q);
+
+// The production components with every ICP call traced (--icp-stats): iterations, per-iteration pose
+// change, correspondences; what other stopping thresholds would have saved on the same trajectories.
+class TracingOps final : public recognition::HypothesisOps {
+ public:
+  recognition::Evaluation evaluate(const database::Database& db, int object, const geometry::Pose& T,
+                                   const recognition::EvaluationClouds& clouds,
+                                   const recognition::EvaluationParams& params) const override {
+    return recognition::field_ops().evaluate(db, object, T, clouds, params);
+  }
+  std::optional<recognition::Evaluation> evaluate_above(const database::Database& db, int object,
+                                                        const geometry::Pose& T,
+                                                        const recognition::EvaluationClouds& clouds,
+                                                        const recognition::EvaluationParams& params,
+                                                        double bound) const override {
+    return recognition::field_ops().evaluate_above(db, object, T, clouds, params, bound);
+  }
+  recognition::IcpResult refine(const database::Database& db, int object,
+                                std::span<const geometry::Vec3> source_world, const geometry::Pose& T_initial,
+                                const recognition::IcpParams& params) const override {
+    std::vector<recognition::IcpIterationTrace> trace;
+    recognition::IcpResult r = recognition::align_icp(
+        source_world, db.objects[static_cast<std::size_t>(object)].fine_tree, T_initial, params, &trace);
+    const std::lock_guard lock(mutex_);
+    calls_.push_back({std::move(trace), r.converged, r.limited, params.max_iterations});
+    return r;
+  }
+
+  void print() const {
+    const std::lock_guard lock(mutex_);
+    std::size_t iterations = 0, converged = 0, limited = 0, at_max = 0, queries = 0, pairs = 0, same = 0;
+    std::vector<double> last_t, last_r;
+    for (const Call& c : calls_) {
+      iterations += c.trace.size();
+      converged += c.converged ? 1 : 0;
+      limited += c.limited ? 1 : 0;
+      if (static_cast<int>(c.trace.size()) == c.max_iterations && !c.converged) {
+        ++at_max;
+        last_t.push_back(c.trace.back().step_translation);
+        last_r.push_back(c.trace.back().step_rotation);
+      }
+      for (const recognition::IcpIterationTrace& t : c.trace) {
+        queries += static_cast<std::size_t>(t.queries);
+        pairs += static_cast<std::size_t>(t.pairs);
+        same += t.same_nearest ? 1 : 0;
+      }
+    }
+    std::printf(
+        "\nICP calls %zu, iterations %zu (%.1f per call), converged %zu, limited %zu, at max iterations %zu "
+        "(%.1f %%)\n",
+        calls_.size(), iterations, static_cast<double>(iterations) / std::max<std::size_t>(1, calls_.size()),
+        converged, limited, at_max,
+        100.0 * static_cast<double>(at_max) / std::max<std::size_t>(1, calls_.size()));
+    std::printf(
+        "  queries %zu, within max correspondence distance %.1f %%, iterations with unchanged nearest points "
+        "%.1f %%\n",
+        queries, 100.0 * static_cast<double>(pairs) / std::max<std::size_t>(1, queries),
+        100.0 * static_cast<double>(same) / std::max<std::size_t>(1, iterations));
+    const auto pct = [](std::vector<double> v, double q) { return percentile(std::move(v), q); };
+    std::printf(
+        "  last step of the calls at max iterations: translation p10/p50/p90 %.2g / %.2g / %.2g mm, "
+        "rotation %.2g / %.2g / %.2g deg\n",
+        1e3 * pct(last_t, 0.1), 1e3 * pct(last_t, 0.5), 1e3 * pct(last_t, 0.9), 57.2958 * pct(last_r, 0.1),
+        57.2958 * pct(last_r, 0.5), 57.2958 * pct(last_r, 0.9));
+    std::size_t within[4] = {0, 0, 0, 0};
+    for (const Call& c : calls_)
+      for (const recognition::IcpIterationTrace& t : c.trace)
+        for (int b = 0; b < 4; ++b) within[b] += static_cast<std::size_t>(t.within[b]);
+    std::printf("  queries with nearest point within 2 / 5 / 10 / 20 mm: %.1f / %.1f / %.1f / %.1f %%\n",
+                100.0 * within[0] / queries, 100.0 * within[1] / queries, 100.0 * within[2] / queries,
+                100.0 * within[3] / queries);
+    for (const double motion : {2e-5, 5e-5, 1e-4, 2e-4}) {
+      std::size_t run = 0, stopped = 0;
+      for (const Call& c : calls_) {
+        std::size_t k = 0;
+        while (k < c.trace.size())
+          if (c.trace[k++].max_point_motion < motion) {
+            ++stopped;
+            break;
+          }
+        run += k;
+      }
+      std::printf("  stop when no point moved more than %.3g mm: %zu iterations (%.1f %%), %zu calls stop\n",
+                  1e3 * motion, run, 100.0 * static_cast<double>(run) / std::max<std::size_t>(1, iterations),
+                  stopped);
+    }
+    const double thresholds[][2] = {{1e-6, 1e-6},     {1e-5, 1.745e-5}, {5e-5, 8.73e-5},
+                                    {1e-4, 1.745e-4}, {2e-4, 3.49e-4},  {5e-4, 8.73e-4}};
+    for (const auto& th : thresholds) {
+      std::size_t run = 0, stopped = 0, stopped_limited = 0;
+      for (const Call& c : calls_) {
+        std::size_t k = 0;
+        bool stop = false;
+        while (k < c.trace.size()) {
+          const recognition::IcpIterationTrace& t = c.trace[k++];
+          if (t.step_translation < th[0] && t.step_rotation < th[1]) {
+            stop = true;
+            stopped_limited += t.limited ? 1 : 0;
+            break;
+          }
+        }
+        run += k;
+        stopped += stop ? 1 : 0;
+      }
+      std::printf(
+          "  stop below %.3g mm / %.3g deg: %zu iterations (%.1f %% of the traced), %zu calls stop (%zu on "
+          "the limit)\n",
+          1e3 * th[0], 57.2958 * th[1], run,
+          100.0 * static_cast<double>(run) / std::max<std::size_t>(1, iterations), stopped, stopped_limited);
+    }
+  }
+
+ private:
+  struct Call {
+    std::vector<recognition::IcpIterationTrace> trace;
+    bool converged, limited;
+    int max_iterations;
+  };
+  mutable std::mutex mutex_;
+  mutable std::vector<Call> calls_;
 };
 
 // ---- figures ----
@@ -301,7 +431,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 7;
   bool ours_only = false;
   std::string dump_path, db_override, session_override;
-  bool check_identical = false;
+  bool check_identical = false, icp_stats = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string {
@@ -322,6 +452,8 @@ int main(int argc, char** argv) {
       ours_only = true;
     else if (a == "--dump")
       dump_path = value();
+    else if (a == "--icp-stats")
+      icp_stats = true;
     else if (a == "--check-identical")
       check_identical = true;
     else if (a == "--db")
@@ -398,10 +530,13 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(session->metadata.seed), steps);
 
   const recognition::RecognitionParams params;  // the thesis' values
-  std::printf("parameters: np = %d, N = %d, R = %d, W = %d, free space %s, params hash %s\n",
-              params.num_hypotheses, params.num_triplets, params.registrations_per_triplet,
-              params.pruning_neighbours, params.use_free_space ? "on" : "off",
-              recognition::params_hash(params).c_str());
+  std::printf(
+      "parameters: np = %d, N = %d, R = %d, W = %d, free space %s, ICP at most %d iterations, stop at %.3g "
+      "mm "
+      "point motion, params hash %s\n",
+      params.num_hypotheses, params.num_triplets, params.registrations_per_triplet, params.pruning_neighbours,
+      params.use_free_space ? "on" : "off", params.icp_max_iterations, 1e3 * params.icp_convergence,
+      recognition::params_hash(params).c_str());
 
   // The maps of every step (mapping is the same code on both sides and is timed per step).
   mapping::SessionMapper mapper(session->sensors, [&] {
@@ -422,6 +557,13 @@ int main(int argc, char** argv) {
   const std::vector<StepFigures> ours =
       run(*session, maps, *db, params, recognition::field_ops(), steps, "ours", dump);
   if (dump != nullptr) std::fclose(dump);
+
+  if (icp_stats) {
+    std::printf("\ntraced (the production components, every ICP iteration recorded):\n");
+    const TracingOps tracing;
+    (void)run(*session, maps, *db, params, tracing, steps, "traced");
+    tracing.print();
+  }
 
   if (check_identical) {
     std::printf("\nreference (the same components without culling and early stops):\n");

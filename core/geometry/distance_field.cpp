@@ -75,10 +75,6 @@ DistanceField::DistanceField(const KdTree& tree, const DistanceFieldParams& para
   for (std::thread& t : pool) t.join();
 }
 
-Eigen::Vector3d DistanceField::box_max() const {
-  return origin_ + params_.resolution * (dims_.array() - 1).cast<double>().matrix();
-}
-
 double DistanceField::max_error_inside() const {
   return params_.resolution * std::sqrt(3.0) / 2.0 + 0.5 * quantisation_step() + 1e-9;
 }
@@ -87,37 +83,6 @@ bool DistanceField::contains(const Vec3& p) const {
   if (empty()) return false;
   const Eigen::Vector3d hi = box_max();
   return (p.array() >= origin_.array()).all() && (p.array() <= hi.array()).all();
-}
-
-double DistanceField::interpolate(const Vec3& p) const {
-  const Eigen::Vector3d u = (p - origin_) / params_.resolution;
-  int i[3];
-  double t[3];
-  for (int a = 0; a < 3; ++a) {
-    i[a] = std::clamp(static_cast<int>(std::floor(u[a])), 0, dims_[a] - 2);
-    t[a] = std::clamp(u[a] - i[a], 0.0, 1.0);
-  }
-  const std::size_t nx = static_cast<std::size_t>(dims_.x());
-  const std::size_t slice = nx * static_cast<std::size_t>(dims_.y());
-  const std::uint16_t* v = values_.data() + static_cast<std::size_t>(i[0]) +
-                           nx * static_cast<std::size_t>(i[1]) + slice * static_cast<std::size_t>(i[2]);
-  auto lerp = [](double a, double b, double s) { return a + (b - a) * s; };
-  const double c00 = lerp(v[0], v[1], t[0]);
-  const double c10 = lerp(v[nx], v[nx + 1], t[0]);
-  const double c01 = lerp(v[slice], v[slice + 1], t[0]);
-  const double c11 = lerp(v[slice + nx], v[slice + nx + 1], t[0]);
-  const double c = lerp(lerp(c00, c10, t[1]), lerp(c01, c11, t[1]), t[2]);
-  return c * quantisation_step();
-}
-
-double DistanceField::distance(const Vec3& p) const {
-  if (empty()) return std::numeric_limits<double>::infinity();
-  const Eigen::Vector3d hi = box_max();
-  const Eigen::Vector3d q = p.cwiseMax(origin_).cwiseMin(hi);
-  const double b = interpolate(q);
-  const double a_sq = (p - q).squaredNorm();
-  if (a_sq == 0.0) return b;
-  return std::sqrt(a_sq + b * b);  // lower bound outside the box (header comment)
 }
 
 bool DistanceField::assign(const DistanceFieldParams& params, const Eigen::Vector3d& origin,

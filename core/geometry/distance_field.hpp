@@ -16,7 +16,10 @@
 // Callers that need exact values far away can test contains() and fall back to a KdTree.
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/geometry/kd_tree.hpp"
@@ -41,8 +44,9 @@ class DistanceField {
   DistanceField(const Cloud& points, const DistanceFieldParams& params);
   DistanceField(const KdTree& tree, const DistanceFieldParams& params);  // reuses an existing tree
 
-  [[nodiscard]] double distance(const Vec3& p) const;  // see header comment
-  [[nodiscard]] bool contains(const Vec3& p) const;    // p inside the grid box (interpolated, not a bound)
+  // See the header comment. Inline: the evaluation calls it for every point of every hypothesis.
+  [[nodiscard]] double distance(const Vec3& p) const;
+  [[nodiscard]] bool contains(const Vec3& p) const;  // p inside the grid box (interpolated, not a bound)
   [[nodiscard]] bool empty() const { return values_.empty(); }
 
   [[nodiscard]] const DistanceFieldParams& params() const { return params_; }
@@ -69,5 +73,40 @@ class DistanceField {
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
   std::vector<std::uint16_t> values_;  // round(min(d, max_distance) / max_distance * 65535), x fastest
 };
+
+inline double DistanceField::interpolate(const Vec3& p) const {
+  const Eigen::Vector3d u = (p - origin_) / params_.resolution;
+  int i[3];
+  double t[3];
+  for (int a = 0; a < 3; ++a) {
+    i[a] = std::clamp(static_cast<int>(std::floor(u[a])), 0, dims_[a] - 2);
+    t[a] = std::clamp(u[a] - i[a], 0.0, 1.0);
+  }
+  const std::size_t nx = static_cast<std::size_t>(dims_.x());
+  const std::size_t slice = nx * static_cast<std::size_t>(dims_.y());
+  const std::uint16_t* v = values_.data() + static_cast<std::size_t>(i[0]) +
+                           nx * static_cast<std::size_t>(i[1]) + slice * static_cast<std::size_t>(i[2]);
+  auto lerp = [](double a, double b, double s) { return a + (b - a) * s; };
+  const double c00 = lerp(v[0], v[1], t[0]);
+  const double c10 = lerp(v[nx], v[nx + 1], t[0]);
+  const double c01 = lerp(v[slice], v[slice + 1], t[0]);
+  const double c11 = lerp(v[slice + nx], v[slice + nx + 1], t[0]);
+  const double c = lerp(lerp(c00, c10, t[1]), lerp(c01, c11, t[1]), t[2]);
+  return c * quantisation_step();
+}
+
+inline double DistanceField::distance(const Vec3& p) const {
+  if (empty()) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d hi = box_max();
+  const Eigen::Vector3d q = p.cwiseMax(origin_).cwiseMin(hi);
+  const double b = interpolate(q);
+  const double a_sq = (p - q).squaredNorm();
+  if (a_sq == 0.0) return b;
+  return std::sqrt(a_sq + b * b);  // lower bound outside the box (header comment)
+}
+
+inline Eigen::Vector3d DistanceField::box_max() const {
+  return origin_ + params_.resolution * (dims_.array() - 1).cast<double>().matrix();
+}
 
 }  // namespace haptoscope::geometry

@@ -33,6 +33,30 @@ void match(std::span<const geometry::Vec3> source_world, const geometry::KdTree&
   }
 }
 
+// --icp-stats diagnostics of one iteration (not on the methods' path: trace is null there).
+void trace_iteration(std::vector<IcpIterationTrace>& trace, const geometry::Pose& before,
+                     const geometry::Pose& after, double motion, std::span<const geometry::Vec3> source_world,
+                     const geometry::KdTree& tree, const geometry::Pose& T_object_world, const Pairs& pairs,
+                     const std::vector<int>& previous_hints, const std::vector<int>& hints, bool limited) {
+  const geometry::Pose step = before.inverse(Eigen::Isometry) * after;
+  IcpIterationTrace t;
+  t.step_translation = step.translation().norm();
+  t.step_rotation = geometry::rotation_angle(step.linear());
+  t.queries = static_cast<int>(source_world.size());
+  t.pairs = static_cast<int>(pairs.source.size());
+  t.limited = limited;
+  t.same_nearest = previous_hints == hints;
+  t.max_point_motion = motion;
+  constexpr double kBins[4] = {0.002, 0.005, 0.01, 0.02};
+  for (std::size_t i = 0; i < source_world.size(); ++i) {
+    if (hints[i] < 0) continue;
+    const double d =
+        (T_object_world * source_world[i] - tree.points()[static_cast<std::size_t>(hints[i])]).norm();
+    for (int b = 0; b < 4; ++b) t.within[b] += d <= kBins[b] ? 1 : 0;
+  }
+  trace.push_back(t);
+}
+
 }  // namespace
 
 bool clamp_pose_change(geometry::Pose& D, const IcpParams& params) {
@@ -51,12 +75,20 @@ bool clamp_pose_change(geometry::Pose& D, const IcpParams& params) {
 }
 
 IcpParams icp_params(const RecognitionParams& params) {
-  return {params.icp_max_iterations, params.icp_max_correspondence, params.icp_max_translation,
-          params.icp_max_rotation, params.icp_convergence};
+  IcpParams icp{params.icp_max_iterations, params.icp_max_correspondence, params.icp_max_translation,
+                params.icp_max_rotation, params.icp_convergence};
+  icp.final_statistics = false;  // the methods use the pose and the correction only
+  return icp;
+}
+
+double max_point_motion(const geometry::Pose& W, const geometry::Vec3& centre, double radius) {
+  const double theta = geometry::rotation_angle(W.linear());
+  return (W * centre - centre).norm() + 2.0 * std::sin(0.5 * theta) * radius;
 }
 
 IcpResult align_icp(std::span<const geometry::Vec3> source_world, const geometry::KdTree& object_tree,
-                    const geometry::Pose& T_world_object_initial, const IcpParams& params) {
+                    const geometry::Pose& T_world_object_initial, const IcpParams& params,
+                    std::vector<IcpIterationTrace>* trace) {
   IcpResult result;
   result.T_world_object = T_world_object_initial;
   if (source_world.empty() || object_tree.empty()) return result;
@@ -67,9 +99,18 @@ IcpResult align_icp(std::span<const geometry::Vec3> source_world, const geometry
   pairs.source.reserve(source_world.size());
   pairs.target.reserve(source_world.size());
   geometry::Pose T = T_world_object_initial;
+  // The source cloud's centroid and radius (world frame) for the stopping rule.
+  geometry::Vec3 centre = geometry::Vec3::Zero();
+  for (const geometry::Vec3& p : source_world) centre += p;
+  centre /= static_cast<double>(source_world.size());
+  double radius_sq = 0.0;
+  for (const geometry::Vec3& p : source_world) radius_sq = std::max(radius_sq, (p - centre).squaredNorm());
+  const double radius = std::sqrt(radius_sq);
 
+  std::vector<int> previous_hints;
   for (int it = 0; it < params.max_iterations; ++it) {
     const geometry::Pose T_object_world = T.inverse(Eigen::Isometry);
+    if (trace != nullptr) previous_hints = hints;
     match(source_world, object_tree, T_object_world, params.max_correspondence_distance, hints, pairs);
     const RigidFit fit = fit_rigid_transform(pairs.source, pairs.target);
     if (!fit.ok()) break;
@@ -81,21 +122,27 @@ IcpResult align_icp(std::span<const geometry::Vec3> source_world, const geometry
     next = T_world_object_initial * D;
     next.linear() = Eigen::Quaterniond(next.linear()).normalized().toRotationMatrix();  // no drift
 
-    const geometry::Pose step = T.inverse(Eigen::Isometry) * next;
+    // A source point's object-frame motion in this iteration, T^-1 p -> next^-1 p, has the length of
+    // W p - p with W = T next^-1 (rigid maps keep lengths).
+    const double motion = max_point_motion(T * next.inverse(Eigen::Isometry), centre, radius);
+    if (trace != nullptr)
+      trace_iteration(*trace, T, next, motion, source_world, object_tree, T_object_world, pairs,
+                      previous_hints, hints, result.limited);
     T = next;
     result.iterations = it + 1;
-    if (step.translation().norm() < params.convergence &&
-        geometry::rotation_angle(step.linear()) < params.convergence) {
+    if (motion <= params.convergence) {
       result.converged = true;
       break;
     }
   }
 
-  match(source_world, object_tree, T.inverse(Eigen::Isometry), params.max_correspondence_distance, hints,
-        pairs);
-  result.correspondences = static_cast<int>(pairs.source.size());
-  result.rmse =
-      pairs.source.empty() ? 0.0 : std::sqrt(pairs.sum_sq / static_cast<double>(pairs.source.size()));
+  if (params.final_statistics) {
+    match(source_world, object_tree, T.inverse(Eigen::Isometry), params.max_correspondence_distance, hints,
+          pairs);
+    result.correspondences = static_cast<int>(pairs.source.size());
+    result.rmse =
+        pairs.source.empty() ? 0.0 : std::sqrt(pairs.sum_sq / static_cast<double>(pairs.source.size()));
+  }
   result.T_world_object = T;
   result.correction = T * T_initial_inv;
   return result;

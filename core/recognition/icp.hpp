@@ -13,8 +13,16 @@
 // max_translation and the rotation angle of D to at most max_rotation (same axis), after every
 // iteration. The two measures do not depend on where the world origin is. The next iteration starts
 // from the clamped pose, so a pose pinned at the limit stops moving and converges there (limited).
+//
+// Termination: after max_iterations, or as soon as an iteration moved no source point by more than
+// `convergence` against the object (max_point_motion() of the iteration's pose change, a bound from
+// the source cloud's centroid and radius). A physical length instead of a tiny pose change: the
+// contact points are measured to about a millimetre (sigma_sensel 0.8 mm, fine cloud leaf 2 mm), so a
+// tenth of a millimetre (the default) is below anything the evaluation can tell apart. The thesis
+// gives no ICP stopping rule; this is a project choice (docs/performance.md).
 
 #include <span>
+#include <vector>
 
 #include "core/geometry/kd_tree.hpp"
 #include "core/geometry/pose.hpp"
@@ -28,8 +36,10 @@ struct IcpParams {
   double max_correspondence_distance = 0.03;  // m
   double max_translation = 0.02;              // m: limit on |t_result - t_initial|
   double max_rotation = 0.2;                  // rad: limit on angle(R_initial^T R_result)
-  double convergence = 1e-6;                  // m and rad: stop when an iteration moves less than this
+  double convergence = 1e-4;                  // m: stop when an iteration moves no source point farther
+  bool final_statistics = true;  // false: skip the pass that measures rmse / correspondences at the result
 };
+// The methods' ICP parameters (final_statistics off: they use the pose and the correction only).
 [[nodiscard]] IcpParams icp_params(const RecognitionParams& params);
 
 struct IcpResult {
@@ -37,10 +47,27 @@ struct IcpResult {
   geometry::Pose correction =
       geometry::Pose::Identity();  // world frame: T_world_object = correction * initial
   int iterations = 0;              // iterations that updated the pose
-  bool converged = false;          // the last iteration moved less than `convergence`
+  bool converged = false;          // the last iteration moved no source point farther than `convergence`
   bool limited = false;            // the returned pose sits on the max_translation / max_rotation limit
-  double rmse = 0.0;               // m, over the correspondences at the returned pose
-  int correspondences = 0;         // pairs within max_correspondence_distance at the returned pose
+  double rmse = 0.0;               // m, over the correspondences at the returned pose (final_statistics)
+  int correspondences = 0;         // pairs within max_correspondence_distance there (final_statistics)
+};
+
+// Upper bound of max_i |W p_i - p_i| over points p_i within `radius` of `centre`, for a rigid motion W:
+// |W centre - centre| + 2 sin(theta / 2) radius (theta = rotation angle of W). ICP's stopping rule,
+// with W = T_before T_after^-1 (a source point's object-frame motion, seen in the world frame).
+[[nodiscard]] double max_point_motion(const geometry::Pose& W, const geometry::Vec3& centre, double radius);
+
+// Per-iteration diagnostics of one align_icp call (bench/recognition_step.cpp --icp-stats).
+struct IcpIterationTrace {
+  double step_translation = 0.0;  // m: translation of T_before^-1 T_after of the iteration
+  double step_rotation = 0.0;     // rad: rotation angle of the same
+  int queries = 0;                // nearest-point queries of the iteration
+  int pairs = 0;                  // of which within max_correspondence_distance
+  bool limited = false;           // the pose was clamped by the limit
+  bool same_nearest = false;      // every query's nearest point is the previous iteration's
+  double max_point_motion = 0.0;  // m: max_point_motion() of the iteration (the stopping rule's figure)
+  int within[4] = {0, 0, 0, 0};   // pairs with nearest distance <= 2, 5, 10, 20 mm
 };
 
 // The limit on its own: scales the translation of D = T_initial^-1 T (object frame) down to at most
@@ -51,6 +78,7 @@ bool clamp_pose_change(geometry::Pose& D, const IcpParams& params);
 // the pose reached so far. Deterministic: single-threaded, exact nearest neighbours.
 [[nodiscard]] IcpResult align_icp(std::span<const geometry::Vec3> source_world,
                                   const geometry::KdTree& object_tree,
-                                  const geometry::Pose& T_world_object_initial, const IcpParams& params);
+                                  const geometry::Pose& T_world_object_initial, const IcpParams& params,
+                                  std::vector<IcpIterationTrace>* trace = nullptr);
 
 }  // namespace haptoscope::recognition

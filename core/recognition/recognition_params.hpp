@@ -48,11 +48,12 @@ struct RecognitionParams {
   double psi = 0.8;              // Psi: share of the state kept from evolved hypotheses (rest from RANSAC)
   int max_fresh_per_object = 0;  // at most this many of the (1-Psi) np new hypotheses per object (0: no
                                  // limit, the thesis; not in it)
-  int icp_max_iterations = 20;   // ICP iterations per hypothesis
+  int icp_max_iterations = 8;    // ICP iterations per hypothesis and step (not in the thesis; was 20)
   double icp_max_correspondence = 0.03;  // m: ICP pairs farther than this are rejected
   double icp_max_translation = 0.02;     // m: max total ICP change of the object origin per step
   double icp_max_rotation = 0.2;         // rad: max total ICP change of orientation per step
-  double icp_convergence = 1e-6;         // m and rad: ICP stops when an iteration moves less
+  double icp_convergence = 1e-4;         // m: ICP stops when an iteration moves no contact point farther
+                                         // against the object (0.1 mm; not in the thesis; icp.hpp)
   // §7 Movable objects
   int num_triplets_movable = 50;      // N for movable sessions
   double max_motion = 0.03;           // m: maximum allowed object translation per step (3 sigma_t, 1 cm)

@@ -52,7 +52,8 @@ TEST(Bricpsf, KeepsACorrectHypothesisOnceItExists) {
         EXPECT_EQ(o.ranked[i].history.back().weight, o.ranked[i].hypothesis.evaluation.weight);
       }
     }
-    // A correct hypothesis, once it exists, is kept: it stays in the state (same id, pose right). It
+    // A correct hypothesis, once it exists, is kept: it stays in the state (same id, or merged into an
+    // older correct one, pose right). It
     // is the one of the right object with the smallest pose error < 3 mm at the first step that has
     // one (step 0 or 1; which RANSAC draw lands within 3 mm depends on the database's clouds). The
     // top-1 of later steps is a step-0 hypothesis evolved with ICP (several correct hypotheses
@@ -69,8 +70,12 @@ TEST(Bricpsf, KeepsACorrectHypothesisOnceItExists) {
     const std::int64_t id0 = correct0->hypothesis.id;
     for (int t = next; t < 3; ++t) {
       const auto& state = out[static_cast<std::size_t>(t)].ranked;
-      const auto kept = std::find_if(state.begin(), state.end(),
-                                     [&](const TrackedHypothesis& h) { return h.hypothesis.id == id0; });
+      // id0 itself, or an older hypothesis of the right object that it converged onto under ICP and
+      // was merged into (drop_near_duplicates keeps the oldest of near-identical ones, §5.3.1).
+      const auto kept = std::find_if(state.begin(), state.end(), [&](const TrackedHypothesis& h) {
+        return h.hypothesis.id == id0 || (h.hypothesis.id < id0 && h.hypothesis.object == blocks &&
+                                          pose_error(model, truth, h.hypothesis.T_world_object) < 0.003);
+      });
       ASSERT_NE(kept, state.end()) << "seed " << seed << " step " << t;
       EXPECT_EQ(kept->hypothesis.object, blocks);
       EXPECT_LT(pose_error(model, truth, kept->hypothesis.T_world_object), 0.003) << "seed " << seed;

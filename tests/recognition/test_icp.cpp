@@ -1,8 +1,11 @@
-// Lean ICP: convergence from a perturbed pose, the maximum pose change, identity, determinism.
+// Lean ICP: convergence from a perturbed pose, the maximum pose change, identity, determinism, the
+// point-motion stopping rule (analytic bound and brute force over the source points).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "core/recognition/icp.hpp"
 #include "core/recognition/recognition_params.hpp"
@@ -171,6 +174,111 @@ TEST(Icp, ParamsFromRecognitionParams) {
   EXPECT_DOUBLE_EQ(ip.max_rotation, p.icp_max_rotation);
   EXPECT_DOUBLE_EQ(ip.max_correspondence_distance, p.icp_max_correspondence);
   EXPECT_DOUBLE_EQ(ip.convergence, p.icp_convergence);
+  EXPECT_FALSE(ip.final_statistics);  // the methods use the pose only
+}
+
+// Brute force: the largest |W p - p| over the points.
+double brute_max_motion(const Pose& W, const Cloud& points) {
+  double m = 0.0;
+  for (const Vec3& p : points) m = std::max(m, (W * p - p).norm());
+  return m;
+}
+
+TEST(IcpStoppingRule, MaxPointMotionIsExactForRotationsAboutTheCentreAndTranslations) {
+  const Vec3 centre(0.4, -0.2, 0.1);
+  const double radius = 0.07;
+  // Points on the circle of `radius` about `centre` perpendicular to the z axis: a rotation by theta
+  // about the z axis through the centre moves each of them by exactly 2 sin(theta / 2) radius.
+  Cloud circle;
+  for (int k = 0; k < 36; ++k)
+    circle.push_back(centre + radius * Vec3(std::cos(k * 10.0 * kDeg), std::sin(k * 10.0 * kDeg), 0.0));
+  const double theta = 0.3 * kDeg;
+  Pose W = Pose::Identity();
+  W.linear() = Eigen::AngleAxisd(theta, Vec3::UnitZ()).toRotationMatrix();
+  W.translation() = centre - W.linear() * centre;  // about the centre
+  EXPECT_NEAR(max_point_motion(W, centre, radius), 2.0 * std::sin(0.5 * theta) * radius, 1e-15);
+  EXPECT_NEAR(brute_max_motion(W, circle), max_point_motion(W, centre, radius), 1e-12);
+  // A pure translation moves every point by its length.
+  Pose shift = Pose::Identity();
+  shift.translation() = Vec3(3e-5, -4e-5, 0.0);
+  EXPECT_NEAR(max_point_motion(shift, centre, radius), 5e-5, 1e-15);
+  EXPECT_NEAR(brute_max_motion(shift, circle), 5e-5, 1e-15);
+}
+
+TEST(IcpStoppingRule, MaxPointMotionBoundsEveryPoint) {
+  const Cloud source = partial_world();
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& p : source) centre += p;
+  centre /= static_cast<double>(source.size());
+  double radius = 0.0;
+  for (const Vec3& p : source) radius = std::max(radius, (p - centre).norm());
+  for (int k = 0; k < 20; ++k) {
+    const Pose W =
+        geometry::pose_from_xyz_rpy(1e-4 * std::sin(k), 2e-4 * std::cos(3 * k), -1e-4 * k / 20.0,
+                                    0.01 * std::sin(2 * k), -0.004 * k / 20.0, 0.002 * std::cos(k));
+    const double bound = max_point_motion(W, centre, radius);
+    const double brute = brute_max_motion(W, source);
+    EXPECT_GE(bound, brute - 1e-15) << k;
+    EXPECT_LE(bound, brute + 2.0 * std::sin(0.5 * geometry::rotation_angle(W.linear())) * radius + 1e-15)
+        << k;
+  }
+}
+
+TEST(IcpStoppingRule, StopsAtTheFirstIterationThatMovesNoPointFartherThanTheThreshold) {
+  const Cloud source = partial_world();
+  const Pose start = perturb(truth(), Vec3(0.004, -0.002, 0.003), Vec3(1, 1, 0), 4.0 * kDeg);
+  for (const double threshold : {1e-3, 1e-4, 1e-5}) {
+    IcpParams params;
+    params.max_iterations = 100;
+    params.convergence = threshold;
+    std::vector<IcpIterationTrace> trace;
+    const IcpResult r = align_icp(source, object_tree(), start, params, &trace);
+    ASSERT_EQ(static_cast<int>(trace.size()), r.iterations);
+    ASSERT_TRUE(r.converged) << threshold;
+    for (std::size_t i = 0; i + 1 < trace.size(); ++i) EXPECT_GT(trace[i].max_point_motion, threshold) << i;
+    EXPECT_LE(trace.back().max_point_motion, threshold);
+    // The trace's figure bounds the real motion of every source point in the last iteration: replay
+    // the same call one iteration shorter and compare the two poses point by point.
+    if (r.iterations >= 2) {
+      IcpParams shorter = params;
+      shorter.max_iterations = r.iterations - 1;
+      const IcpResult before = align_icp(source, object_tree(), start, shorter);
+      const Pose W = before.T_world_object * r.T_world_object.inverse(Eigen::Isometry);
+      EXPECT_LE(brute_max_motion(W, source), trace.back().max_point_motion + 1e-15);
+    }
+  }
+  // A looser threshold never needs more iterations.
+  IcpParams loose, tight;
+  loose.max_iterations = tight.max_iterations = 100;
+  loose.convergence = 1e-3;
+  tight.convergence = 1e-5;
+  EXPECT_LE(align_icp(source, object_tree(), start, loose).iterations,
+            align_icp(source, object_tree(), start, tight).iterations);
+}
+
+TEST(IcpStoppingRule, ZeroThresholdRunsEveryIterationFromAPerturbedPose) {
+  const Cloud source = partial_world();
+  const Pose start = perturb(truth(), Vec3(0.004, -0.002, 0.003), Vec3(1, 1, 0), 4.0 * kDeg);
+  IcpParams params;
+  params.max_iterations = 6;
+  params.convergence = 0.0;
+  const IcpResult r = align_icp(source, object_tree(), start, params);
+  EXPECT_EQ(r.iterations, 6);
+  EXPECT_FALSE(r.converged);
+}
+
+TEST(Icp, FinalStatisticsOffGivesTheSamePose) {
+  const Cloud source = partial_world();
+  const Pose start = perturb(truth(), Vec3(0.004, -0.002, 0.003), Vec3(1, 1, 0), 4.0 * kDeg);
+  IcpParams with, without;
+  without.final_statistics = false;
+  const IcpResult a = align_icp(source, object_tree(), start, with);
+  const IcpResult b = align_icp(source, object_tree(), start, without);
+  EXPECT_EQ(a.T_world_object.matrix(), b.T_world_object.matrix());
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_GT(a.correspondences, 0);
+  EXPECT_EQ(b.correspondences, 0);
+  EXPECT_EQ(b.rmse, 0.0);
 }
 
 }  // namespace
