@@ -15,6 +15,15 @@
 // hypothesis, born with wrong ones in the same Batch RANSAC, lost its rank through penalty_pts alone).
 // Hypotheses born at the same step now share pts, so wt_cont decides between them; older hypotheses
 // still rank above newer ones of equal fit, as Eq 5.6 intends.
+// **Decision** (Eq 5.5's wt_cont scale): wt_cont (Eq 5.2 with the Eq 4.1 errors) is computed with
+// d_outlier_movable (default 1 cm), not the static methods' d_outlier (0.20 m as printed in §6.1.3).
+// Eq 5.5 multiplies wt_cont by penalties of 0.8-1.0 (Eq 5.6) and 0.9 (penalty_icp), so its ranking
+// depends on wt_cont's scale, where a static ranking by wt_cont alone does not. At 0.20 m a map
+// 2 mm off the surface gives wt_cont = 0.9999 and one 8 mm off 0.998: the penalties decided alone
+// and the oldest hypothesis led whatever its fit (measured on the 12 movable sessions: top-1 always
+// the oldest, 2 of 12 correct; docs/accuracy.md "Session 5: movable"). At 1 cm the same maps give
+// 0.96 and 0.53, comparable with the penalties, as Eq 5.5 needs. The same d_outlier weighs the
+// Batch RANSAC registrations of PC_new (§5.5: Eq 5.5 with penalty_icp = 1 in the match evaluation).
 // Near-identical evolved hypotheses keep only the oldest, as in bricpsf (hypothesis_state.hpp).
 // A step with no more than min_valid_points new points, or StepInput::valid false, keeps the state
 // (the object is taken as not moved); its history records the step unchanged.
@@ -49,6 +58,7 @@ class BricpsfMovable final : public Recognizer {
       : db_(db), params_(params), ransac_params_(params), base_(base_seed(seed, params)), ops_(ops) {
     ransac_params_.use_free_space = false;  // §5.5: free space is not used
     ransac_params_.num_triplets = params.num_triplets_movable;
+    ransac_params_.d_outlier = params.d_outlier_movable;  // Eq 5.5's wt_cont scale (Decision above)
     eval_ = evaluation_params(ransac_params_);
     icp_ = movable_icp(params);
   }

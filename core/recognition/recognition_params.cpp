@@ -97,6 +97,9 @@ constexpr ParamDescriptor kTable[] = {
    "penalty_pts of the hypothesis with the most map points"},
   {"min_valid_points", &P::min_valid_points, "count", 0.0, 100000.0, false, "§5.5",
    "a movable step is valid only with more contact points than this"},
+  {"d_outlier_movable", &P::d_outlier_movable, "m", 0.0, 1.0, true, "Eq 5.5",
+   "Eq 4.1 outlier distance of the movable method's contact weight (its scale against the Eq 5.5 "
+   "penalties; not in the thesis)"},
 };
 // clang-format on
 

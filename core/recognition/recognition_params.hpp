@@ -62,6 +62,8 @@ struct RecognitionParams {
   double penalty_pts_min = 0.8;       // Eq 5.6 penalty_pts at the fewest map points of the state
   double penalty_pts_max = 1.0;       // Eq 5.6 penalty_pts at the most map points of the state
   int min_valid_points = 40;          // a movable step is valid only with more contact points than this
+  double d_outlier_movable = 0.01;    // m: Eq 4.1 d_outlier of the movable method's wt_cont (Eq 5.5;
+                                      // not in the thesis: at 0.20 m wt_cont ~ 0.999 and Eq 5.6 ranks alone)
 };
 
 // One row of the descriptor table.
