@@ -22,7 +22,7 @@ std::string part_params_json(const PartBuildParams& p) {
 
 Status set_parts_param(PartsParams& params, const std::string& assignment) {
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos) return make_error("--set", assignment, "expected name=value");
+  if (eq == std::string::npos) return make_error("", "", "'" + assignment + "': expected name=value");
   const std::string name = assignment.substr(0, eq), value = assignment.substr(eq + 1);
   if (name == "part_feature_pruning") {
     if (value == "1" || value == "true") {
@@ -30,7 +30,7 @@ Status set_parts_param(PartsParams& params, const std::string& assignment) {
     } else if (value == "0" || value == "false") {
       params.search.feature_pruning = false;
     } else {
-      return make_error("--set", name, "expected 0, 1, true or false, got '" + value + "'");
+      return make_error("", "parameter '" + name + "'", "expected 0, 1, true or false, got '" + value + "'");
     }
     return ok_status();
   }
@@ -41,10 +41,10 @@ Status set_parts_param(PartsParams& params, const std::string& assignment) {
       v = std::stod(value, &used);
       if (used != value.size()) throw std::invalid_argument(value);
     } catch (const std::exception&) {
-      return make_error("--set", name, "expected a number (rad), got '" + value + "'");
+      return make_error("", "parameter '" + name + "'", "expected a number (rad), got '" + value + "'");
     }
     if (!(v > 0.0 && v <= M_PI))
-      return make_error("--set", name, "expected a value in (0, pi] rad, got " + value);
+      return make_error("", "parameter '" + name + "'", "expected a value in (0, pi] rad, got " + value);
     params.search.normal_tolerance = v;
     return ok_status();
   }
