@@ -10,6 +10,8 @@
 //    blue pixels lie inside the white object's extent;
 //  - Timeline: one marker per request recorded in the session's actions.
 
+#include <algorithm>
+#include <map>
 #include <opencv2/imgproc.hpp>
 
 #include "core/session/session_store.hpp"
@@ -218,6 +220,38 @@ TEST(ViewerParts, TimelineShowsOneMarkerPerRecordedRequest) {
   };
   EXPECT_EQ(blobs(widgets::kExploreRegionMarker), explore) << "explore-region markers";
   EXPECT_EQ(blobs(widgets::kGoToPointMarker), go_to) << "go-to-point markers";
+  fs::remove_all(dir);
+}
+
+TEST(ViewerParts, HypothesesTableLabelsThePartFittingWeightAndWhatItWasFittedFrom) {
+  const fs::path dir = scratch();
+  const nlohmann::json step = run_step(kStep);
+  ASSERT_FALSE(step["hypotheses"].empty()) << "part fitting found hypotheses at step " << kStep;
+  auto r = render(parts_args() + " --step " + std::to_string(kStep) +
+                  " --panel hypotheses --size 1400x500 --out " + (dir / "h.png").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json table = read_json(dir / "h.json")["panel_settings"]["hypotheses"];
+  std::vector<std::string> columns;
+  for (const auto& c : table["columns"]) columns.push_back(c.get<std::string>());
+  const auto has = [&](const std::string& c) {
+    return std::find(columns.begin(), columns.end(), c) != columns.end();
+  };
+  EXPECT_TRUE(has("ln weight (Eq 9.2)")) << table["columns"].dump();
+  EXPECT_TRUE(has("parts") && has("points")) << table["columns"].dump();
+  EXPECT_FALSE(has("ln wt_cont") || has("ln wt_free")) << "part fitting has no wt_cont / wt_free";
+  const auto& rows = table["rows"];
+  ASSERT_EQ(rows.size(), std::min<std::size_t>(10, step["hypotheses"].size()));
+  std::map<int, int> region_points;
+  for (const auto& reg : step["regions"]) region_points[reg["id"].get<int>()] = reg["points"].get<int>();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& h = step["hypotheses"][i];
+    EXPECT_EQ(rows[i]["object"], h["object"]) << i;
+    ASSERT_TRUE(rows[i].contains("parts")) << rows[i].dump();
+    EXPECT_EQ(rows[i]["parts"].get<std::size_t>(), h["parts"].size()) << i;
+    int points = 0;
+    for (const auto& p : h["parts"]) points += region_points[p["region"].get<int>()];
+    EXPECT_EQ(rows[i]["points"].get<int>(), points) << i;
+  }
   fs::remove_all(dir);
 }
 
