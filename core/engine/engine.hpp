@@ -93,8 +93,9 @@ struct RunSummary {
 // run; a stored run of another revision is recomputed (a code change that alters results, such as
 // the PC_free sampling of r2, must not be served from an old cache). Bump it with such a change.
 // r3: query normals from the pads that touched each point (tactile_normals), the selectable
-// patch-border mask.
-inline constexpr const char* kResultsRevision = "r3";
+// patch-border mask. r4: ICP stops on a 0.1 mm point motion (icp_convergence is a length), the movable
+// method's d_outlier_movable and its own ICP iteration cap, per-object Batch RANSAC candidate buckets.
+inline constexpr const char* kResultsRevision = "r4";
 
 // RecognitionParams -> the mapper's parameters (the fusion and free-space names they share).
 [[nodiscard]] mapping::MappingParams mapping_params_for(const recognition::RecognitionParams& params);

@@ -45,6 +45,7 @@ namespace {
 // (2x, 3x] stays reachable), and pairs are accepted up to at least the maximum motion.
 IcpParams movable_icp(const RecognitionParams& p) {
   IcpParams icp = icp_params(p);
+  icp.max_iterations = p.icp_max_iterations_movable;
   icp.max_translation = 3.0 * p.max_motion;
   icp.max_rotation = std::min(std::numbers::pi, 3.0 * p.max_motion_rotation);
   icp.max_correspondence_distance = std::max(icp.max_correspondence_distance, p.max_motion);

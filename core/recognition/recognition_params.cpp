@@ -83,6 +83,8 @@ constexpr ParamDescriptor kTable[] = {
   {"icp_convergence", &P::icp_convergence, "m", 0.0, 1.0, false, "§5.3.1",
    "ICP stops when one iteration moves no contact point farther than this against the object (a project "
    "choice, not in the thesis)"},
+  {"icp_max_iterations_movable", &P::icp_max_iterations_movable, "count", 0.0, 1000.0, false, "§5.5",
+   "ICP iterations of the movable method's per-step motion estimate (a project choice, not in the thesis)"},
   {"num_triplets_movable", &P::num_triplets_movable, "count", 1.0, 100000.0, false, "§5.5",
    "N for movable objects"},
   {"max_motion", &P::max_motion, "m", 0.0, 1.0, false, "Eq 5.5",

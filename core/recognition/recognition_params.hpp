@@ -55,15 +55,18 @@ struct RecognitionParams {
   double icp_convergence = 1e-4;         // m: ICP stops when an iteration moves no contact point farther
                                          // against the object (0.1 mm; not in the thesis; icp.hpp)
   // §7 Movable objects
-  int num_triplets_movable = 50;      // N for movable sessions
-  double max_motion = 0.03;           // m: maximum allowed object translation per step (3 sigma_t, 1 cm)
-  double max_motion_rotation = 0.26;  // rad: maximum allowed object rotation per step (3 x 5 deg)
-  double penalty_icp = 0.9;           // Eq 5.5 factor when the motion exceeds 2 x the maximum motion
-  double penalty_pts_min = 0.8;       // Eq 5.6 penalty_pts at the fewest map points of the state
-  double penalty_pts_max = 1.0;       // Eq 5.6 penalty_pts at the most map points of the state
-  int min_valid_points = 40;          // a movable step is valid only with more contact points than this
-  double d_outlier_movable = 0.01;    // m: Eq 4.1 d_outlier of the movable method's wt_cont (Eq 5.5;
-                                      // not in the thesis: at 0.20 m wt_cont ~ 0.999 and Eq 5.6 ranks alone)
+  int num_triplets_movable = 50;        // N for movable sessions
+  double max_motion = 0.03;             // m: maximum allowed object translation per step (3 sigma_t, 1 cm)
+  double max_motion_rotation = 0.26;    // rad: maximum allowed object rotation per step (3 x 5 deg)
+  double penalty_icp = 0.9;             // Eq 5.5 factor when the motion exceeds 2 x the maximum motion
+  double penalty_pts_min = 0.8;         // Eq 5.6 penalty_pts at the fewest map points of the state
+  double penalty_pts_max = 1.0;         // Eq 5.6 penalty_pts at the most map points of the state
+  int min_valid_points = 40;            // a movable step is valid only with more contact points than this
+  int icp_max_iterations_movable = 20;  // ICP iterations of the movable motion estimate (not in the
+                                        // thesis: each step estimates a new motion of up to 3 sigma_t, so
+                                        // it cannot carry convergence over steps as the static filter does)
+  double d_outlier_movable = 0.01;      // m: Eq 4.1 d_outlier of the movable method's wt_cont (Eq 5.5;
+                                    // not in the thesis: at 0.20 m wt_cont ~ 0.999 and Eq 5.6 ranks alone)
 };
 
 // One row of the descriptor table.
