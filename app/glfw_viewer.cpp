@@ -101,6 +101,7 @@ Status run_glfw_viewer(const ViewOptions& options) {
   }
   {
     auto model = std::make_unique<widgets::ViewerModel>();
+    model->set_worker_nice(engine::kWorkerNice);      // the recognition yields the CPU to the frames
     auto ui = std::make_unique<widgets::ViewerUi>();  // holds GL resources: destroyed before the context
     if (Status s = ui->recent.load(widgets::user_config_file("recent.json")); !s)
       model->log().error("recent files: " + s.error().message + " (kept as " + ui->recent.path +

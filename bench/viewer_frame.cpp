@@ -25,6 +25,7 @@
 
 #include <GL/glew.h>  // glFinish (GL/osmesa.h stays in osmesa_context.cpp)
 #include <imgui.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -78,6 +79,7 @@ struct Viewer {
   widgets::ViewerUi ui;
   Viewer() {
     ui.headless = true;
+    model.set_worker_nice(engine::kWorkerNice);  // as the GLFW viewer (app/glfw_viewer.cpp)
     widgets::PanelContext ctx{model, ui};
     widgets::load_scene_settings(ctx, {{"layers", {{"free_space", true}}}});  // free-space voxels shown
   }
@@ -235,8 +237,10 @@ OpenTimes open_session_timed(Viewer& v, const std::string& session) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // figures show as they come (runs are long under load)
   const std::string object = argc > 1 ? argv[1] : "hex_nut";
-  const fs::path dir = fs::temp_directory_path() / "bench_viewer_frame";
+  // One folder per process: two builds can run side by side (A/B in the same window).
+  const fs::path dir = fs::temp_directory_path() / ("bench_viewer_frame." + std::to_string(getpid()));
   fs::create_directories(dir);
   const std::string session = (dir / "session.hsession").string(), db = (dir / "objects.hdb").string();
   const int sensels = write_dense_session(session);
@@ -306,21 +310,30 @@ int main(int argc, char** argv) {
     warm->model.set_step(0);
     warm->model.wait_for_run();
     warm->frame();
-    std::vector<double> latency;
+    std::vector<double> latency, restart, compute, mapping, to_screen;  // where the latency goes
     for (int i = 0; i < 5; ++i) {
       const auto before = warm->model.current();
       changed.num_triplets += 1;
       const auto t0 = Clock::now();
-      warm->model.set_params(changed);
+      warm->model.set_params(changed);  // cancels the running run (joins its worker) and starts anew
+      restart.push_back(ms_since(t0));
       (void)frames_until(
           *warm, [&] { return warm->model.current() && warm->model.current() != before; }, 100000);
       latency.push_back(ms_since(t0));
+      compute.push_back(warm->model.current()->times.total_ms);  // the worker's step 0 (wall time)
+      mapping.push_back(warm->model.current()->times.mapping_ms);
+      to_screen.push_back(latency.back() - restart.back() - compute.back());
       warm->model.cancel_engine();
     }
     std::printf("parameter change to the first updated step on screen (5 changes of num_triplets):\n");
     std::printf("  p50 %.0f ms  max %.0f ms; budget <= 500 ms: %s\n", percentile(latency, 0.5),
                 *std::max_element(latency.begin(), latency.end()),
                 *std::max_element(latency.begin(), latency.end()) <= 500.0 ? "met" : "NOT met");
+    std::printf(
+        "  p50 of: set_params (cancel, join, start) %.0f ms, step 0 in the worker %.0f ms (mapping %.0f ms), "
+        "the rest (worker start-up, recogniser set-up, frames) %.0f ms\n",
+        percentile(restart, 0.5), percentile(compute, 0.5), percentile(mapping, 0.5),
+        percentile(to_screen, 0.5));
 
     std::printf("open session to first frame (database open):\n");
     std::printf(

@@ -58,11 +58,22 @@ Rgb residual_colour(double t) {
   return c;
 }
 
+const geometry::KdTree& ContactTree::tree() const {
+  if (prebuilt_ != nullptr && prebuilt_->size() == contacts_.size()) return *prebuilt_;
+  if (!tree_) tree_.emplace(contacts_);
+  return *tree_;
+}
+
 std::vector<Rgb> residual_colours(const std::vector<Eigen::Vector3d>& world_points,
                                   const geometry::Cloud& contacts, double range) {
+  return residual_colours(world_points, ContactTree(contacts), range);
+}
+
+std::vector<Rgb> residual_colours(const std::vector<Eigen::Vector3d>& world_points,
+                                  const ContactTree& contacts, double range) {
   std::vector<Rgb> out(world_points.size(), residual_colour(1.0));
-  if (contacts.empty() || range <= 0.0) return out;
-  const geometry::KdTree tree(contacts);
+  if (contacts.contacts().empty() || range <= 0.0 || world_points.empty()) return out;
+  const geometry::KdTree& tree = contacts.tree();
   int hint = -1;
   for (std::size_t i = 0; i < world_points.size(); ++i) {
     const geometry::Neighbour n =
@@ -79,7 +90,8 @@ SceneObjectLayers::SceneObjectLayers(vtkRenderer* renderer)
       pads_(std::make_unique<MeshLayer>(renderer)) {}
 
 bool SceneObjectLayers::rebuild(const ViewerModel& model, const recognition::TrackedHypothesis* shown,
-                                const SceneSurfaceOptions& options, bool wait_for_meshes) {
+                                const SceneSurfaceOptions& options, bool wait_for_meshes,
+                                const ContactTree& contacts) {
   status_.clear();
   hypothesis_->clear();
   ghost_->clear();
@@ -101,8 +113,7 @@ bool SceneObjectLayers::rebuild(const ViewerModel& model, const recognition::Tra
       std::vector<Eigen::Vector3d> world(m->vertices.size());
       for (std::size_t i = 0; i < world.size(); ++i)
         world[i] = shown->hypothesis.T_world_object * m->vertices[i];
-      hypothesis_->set_mesh(*m,
-                            residual_colours(world, snap->cumulative_cloud, 1e-3 * options.residual_range_mm),
+      hypothesis_->set_mesh(*m, residual_colours(world, contacts, 1e-3 * options.residual_range_mm),
                             kHypothesisColour, shown->hypothesis.T_world_object);
     }
   }

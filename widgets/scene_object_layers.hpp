@@ -6,8 +6,10 @@
 // the background; headless renders wait).
 
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "core/geometry/kd_tree.hpp"
 #include "core/geometry/pose.hpp"
 #include "widgets/mesh_layer.hpp"
 #include "widgets/object_mesh_cache.hpp"
@@ -20,8 +22,27 @@ namespace haptoscope::widgets {
 // Residual colour ramp, t = distance / range in [0, 1]: red (on a contact) - sand - blue (far).
 [[nodiscard]] Rgb residual_colour(double t);
 
+// The contact cloud's k-d tree: the snapshot's own (built in the engine's worker), else built on first
+// use, so one build serves every residual colouring of a snapshot (the mesh and the points of the
+// shown hypothesis). `contacts` and `prebuilt` (a tree over `contacts`) must outlive it.
+class ContactTree {
+ public:
+  explicit ContactTree(const geometry::Cloud& contacts, const geometry::KdTree* prebuilt = nullptr)
+      : contacts_(contacts), prebuilt_(prebuilt) {}
+  [[nodiscard]] const geometry::Cloud& contacts() const { return contacts_; }
+  [[nodiscard]] const geometry::KdTree& tree() const;
+  [[nodiscard]] bool built_here() const { return tree_.has_value(); }  // not prebuilt
+
+ private:
+  const geometry::Cloud& contacts_;
+  const geometry::KdTree* prebuilt_;
+  mutable std::optional<geometry::KdTree> tree_;
+};
+
 // Per point, the residual colour of its distance (m) to the nearest contact point; `range` is the
 // distance that maps to the far end. All far colour when there are no contacts.
+[[nodiscard]] std::vector<Rgb> residual_colours(const std::vector<Eigen::Vector3d>& world_points,
+                                                const ContactTree& contacts, double range);
 [[nodiscard]] std::vector<Rgb> residual_colours(const std::vector<Eigen::Vector3d>& world_points,
                                                 const geometry::Cloud& contacts, double range);
 
@@ -37,10 +58,11 @@ struct SceneSurfaceOptions {
 class SceneObjectLayers {
  public:
   explicit SceneObjectLayers(vtkRenderer* renderer);
-  // Rebuilds every layer for the snapshot (the model's current one) and the shown hypothesis. Returns
-  // false when a mesh is still loading (call again on a later frame).
+  // Rebuilds every layer for the snapshot (the model's current one) and the shown hypothesis;
+  // `contacts` is the snapshot's contact cloud. Returns false when a mesh is still loading (call
+  // again on a later frame).
   bool rebuild(const ViewerModel& model, const recognition::TrackedHypothesis* shown,
-               const SceneSurfaceOptions& options, bool wait_for_meshes);
+               const SceneSurfaceOptions& options, bool wait_for_meshes, const ContactTree& contacts);
   void apply_style(const SceneSurfaceOptions& options, bool hypothesis_visible);
   [[nodiscard]] const std::string& status() const { return status_; }  // why a mesh is missing
   [[nodiscard]] bool has_hypothesis() const { return hypothesis_->triangles() > 0; }

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "widgets/contact_layer.hpp"
 #include "widgets/ground_truth_gizmo.hpp"
 #include "widgets/input_script.hpp"
 #include "widgets/panel.hpp"
@@ -47,7 +48,8 @@ struct DrawnSlider {
 
 struct ScenePanelState {
   std::unique_ptr<VtkView> view;
-  std::unique_ptr<PointLayer> contacts, current, free_space, hypothesis, truth;
+  std::unique_ptr<ContactLayer> contacts;  // older contacts, updated in place (contact_layer.hpp)
+  std::unique_ptr<PointLayer> current, free_space, hypothesis, truth;
   std::unique_ptr<PartsSceneLayer> regions;             // recognition by parts (parts_scene_layer.hpp)
   std::unique_ptr<SceneEdgesLayer> edges;               // cumulative 3-D edges (scene_edges_layer.hpp)
   std::shared_ptr<const engine::StepResult> built_for;  // the snapshot the layers show
@@ -60,6 +62,7 @@ struct ScenePanelState {
   std::optional<CameraSettings> pending_camera;  // from a recipe, applied on the next frame
   std::optional<bool> pending_edges;             // from a recipe, applied once the edge layer exists
   bool built_by_height = false;                  // the contacts' colour mode the layers were built with
+  bool built_points = false;                     // the hypothesis's points were coloured (shown)
   SceneLayers layers;
   std::optional<DrawnSlider> opacity_slider;  // the free-space opacity slider as drawn (figure recipes)
 };
@@ -73,7 +76,7 @@ void create_view(ScenePanelState& s) {
   s.free_space = std::make_unique<PointLayer>(r);
   s.truth = std::make_unique<PointLayer>(r);
   s.hypothesis = std::make_unique<PointLayer>(r);
-  s.contacts = std::make_unique<PointLayer>(r);
+  s.contacts = std::make_unique<ContactLayer>(r);
   s.current = std::make_unique<PointLayer>(r);
 }
 
@@ -84,6 +87,12 @@ const recognition::TrackedHypothesis* shown_hypothesis(const ViewerModel& model)
   return snap && !snap->hypotheses.empty() ? &snap->hypotheses.front() : nullptr;
 }
 
+// Whether the shown hypothesis's points are drawn: asked for, or standing in for a missing mesh.
+bool hypothesis_points_shown(const ScenePanelState& s) {
+  const SceneLayers& l = s.layers;
+  return l.hypothesis && (l.hypothesis_points || (l.surface.mesh && !s.surfaces->has_hypothesis()));
+}
+
 void rebuild_layers(ScenePanelState& s, const ViewerModel& model, bool wait_for_meshes) {
   const auto& snap = model.current();
   s.built_for = snap;
@@ -91,52 +100,38 @@ void rebuild_layers(ScenePanelState& s, const ViewerModel& model, bool wait_for_
   s.built_truth = model.ground_truth_revision();
   s.built_surface = s.layers.surface;
   s.built_by_height = s.layers.colour_by_height;
-  s.surfaces_complete =
-      s.surfaces->rebuild(model, shown_hypothesis(model), s.layers.surface, wait_for_meshes);
   const geometry::Cloud none;
+  // One k-d tree over the contacts for every residual colouring: the snapshot's (built in the worker).
+  const ContactTree contacts(snap ? snap->cumulative_cloud : none, snap ? snap->contact_tree.get() : nullptr);
+  s.surfaces_complete =
+      s.surfaces->rebuild(model, shown_hypothesis(model), s.layers.surface, wait_for_meshes, contacts);
   if (!snap) {
-    for (PointLayer* l :
-         {s.contacts.get(), s.current.get(), s.free_space.get(), s.hypothesis.get(), s.truth.get()})
+    for (PointLayer* l : {s.current.get(), s.free_space.get(), s.hypothesis.get(), s.truth.get()})
       l->set_points(none, {}, {});
+    s.contacts->clear();
+    s.built_points = false;
     return;
   }
-  // Contacts: older points coloured by acquisition step (or by height over the cloud's z range), this
-  // step's points apart (highlighted).
-  geometry::Cloud older, newest;
-  std::vector<Rgb> older_colours;
-  const double last = std::max(1, snap->steps - 1);
-  double z_low = 0.0, z_high = 0.0;
-  if (!snap->cumulative_cloud.empty()) z_low = z_high = snap->cumulative_cloud.front().z();
-  for (const auto& p : snap->cumulative_cloud) {
-    z_low = std::min(z_low, p.z());
-    z_high = std::max(z_high, p.z());
-  }
-  for (std::size_t i = 0; i < snap->cumulative_cloud.size(); ++i) {
-    const int acquired = i < snap->acquired_step.size() ? snap->acquired_step[i] : 0;
-    if (acquired == snap->step) {
-      newest.push_back(snap->cumulative_cloud[i]);
-    } else {
-      older.push_back(snap->cumulative_cloud[i]);
-      const double z = snap->cumulative_cloud[i].z();
-      older_colours.push_back(viridis(s.layers.colour_by_height
-                                          ? (z_high > z_low ? (z - z_low) / (z_high - z_low) : 0.0)
-                                          : acquired / last));
-    }
-  }
-  s.contacts->set_points(older, older_colours, {});
+  // Contacts: older points coloured by acquisition step (or by height over the cloud's z range),
+  // updated in place (contact_layer.hpp); this step's points apart (highlighted).
+  const ContactSplit split = s.contacts->update(*snap, s.layers.colour_by_height);
+  geometry::Cloud newest;
+  newest.reserve(split.current.size());
+  for (const std::size_t i : split.current) newest.push_back(snap->cumulative_cloud[i]);
   s.current->set_points(newest, {}, kCurrentStepColour);
   s.free_space->set_points(snap->free_space_cloud, {}, kFreeSpaceColour);
 
   const database::Database* db = model.database();
   const auto* h = shown_hypothesis(model);
-  if (db && h && h->hypothesis.object >= 0 &&
+  s.built_points = hypothesis_points_shown(s);  // hidden points are not coloured (a rebuild shows them)
+  if (s.built_points && db && h && h->hypothesis.object >= 0 &&
       static_cast<std::size_t>(h->hypothesis.object) < db->objects.size()) {
     const auto& points = db->objects[static_cast<std::size_t>(h->hypothesis.object)].model.fine_points;
     geometry::Cloud world(points.size());  // coloured by residual distance to the contacts, as the mesh
     for (std::size_t i = 0; i < points.size(); ++i) world[i] = h->hypothesis.T_world_object * points[i];
-    s.hypothesis->set_points(
-        world, residual_colours(world, snap->cumulative_cloud, 1e-3 * s.layers.surface.residual_range_mm),
-        kHypothesisColour);
+    s.hypothesis->set_points(world,
+                             residual_colours(world, contacts, 1e-3 * s.layers.surface.residual_range_mm),
+                             kHypothesisColour);
   } else
     s.hypothesis->set_points(none, {}, {});
 
@@ -161,8 +156,7 @@ void apply_style(ScenePanelState& s, float scale) {
   s.contacts->set_visible(l.contacts);
   s.current->set_visible(l.contacts && l.current_step);
   s.free_space->set_visible(l.free_space);
-  s.hypothesis->set_visible(l.hypothesis &&
-                            (l.hypothesis_points || (l.surface.mesh && !s.surfaces->has_hypothesis())));
+  s.hypothesis->set_visible(hypothesis_points_shown(s));
   s.truth->set_visible(l.ground_truth && !s.surfaces->has_ghost());  // points when there is no ghost mesh
   SceneSurfaceOptions surface = l.surface;
   surface.ghost = l.ground_truth;
@@ -275,7 +269,7 @@ void draw_scene_panel(PanelContext& ctx) {
       s.built_truth != ctx.model.ground_truth_revision() || !s.surfaces_complete ||
       s.built_surface.pad_images != s.layers.surface.pad_images ||
       s.built_surface.residual_range_mm != s.layers.surface.residual_range_mm ||
-      s.built_by_height != s.layers.colour_by_height)
+      s.built_by_height != s.layers.colour_by_height || (hypothesis_points_shown(s) && !s.built_points))
     rebuild_layers(s, ctx.model, ctx.ui.headless);
   apply_style(s, ctx.ui.scale);
   if (s.pending_camera) {

@@ -73,6 +73,7 @@ Status ViewerModel::restart_engine() {
   run_session_ = annotation::annotated_session(*session_, run_annotations_);
   engine::RunOptions options;
   options.annotation_hash = annotation::results_hash(*session_, run_annotations_);
+  options.worker_nice = worker_nice_;
   if (method_ == recognition::Method::parts) {  // the parts views are not part of a stored run
     options.use_cache = false;
     options.store = false;

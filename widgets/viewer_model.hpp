@@ -44,7 +44,10 @@ class ViewerModel {
   void set_params(const recognition::RecognitionParams& params);  // restarts when ready
   void set_method(recognition::Method method);                    // restarts when ready
   void set_step(int step);                                        // clamped to the session's steps
-  void select_hypothesis(std::int64_t id);                        // -1: none
+  // The engine worker's nice value for the next start (engine::RunOptions::worker_nice): the GLFW
+  // viewer passes engine::kWorkerNice so frames keep their core; -1 (default) leaves it unchanged.
+  void set_worker_nice(int nice) { worker_nice_ = nice; }
+  void select_hypothesis(std::int64_t id);  // -1: none
 
   // Once per frame: takes the engine's newest state (never blocks on the worker).
   void poll();
@@ -130,6 +133,7 @@ class ViewerModel {
   recognition::RecognitionParams params_;
   int step_ = 0;
   std::int64_t selected_id_ = -1;
+  int worker_nice_ = -1;
   std::shared_ptr<const engine::StepResult> current_;
   int published_ = 0;
   engine::RunSummary summary_;

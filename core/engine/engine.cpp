@@ -141,6 +141,9 @@ Status Engine::start(const session::Session& session, const database::Database& 
   (void)wait();
   if (Status s = recognition::validate(params); !s) return s;
   if (Status s = check_compatible(session, db, params); !s) return s;
+  if (options.worker_nice < -1 || options.worker_nice > 19)
+    return make_error("", "worker_nice",
+                      std::to_string(options.worker_nice) + " is outside -1 (unchanged) .. 19");
 
   Job job;
   job.session = &session;
@@ -166,6 +169,11 @@ Status Engine::start(const session::Session& session, const database::Database& 
   cancel_.store(false);
   running_.store(true);
   worker_ = std::thread([this, job = std::move(job)] {
+    if (job.options.worker_nice >= 0)
+      if (Status s = set_current_thread_nice(job.options.worker_nice); !s) {
+        std::lock_guard lock(mutex_);
+        summary_.priority_error = s.error().message;
+      }
     run(job);
     running_.store(false);
   });
@@ -301,6 +309,7 @@ bool Engine::serve_from_cache(const Job& job) {
       r.acquired_step = std::move(maps.acquired_step);
       r.free_space_cloud = std::move(maps.free_space_cloud);
       r.has_maps = true;
+      r.contact_tree = std::make_shared<const geometry::KdTree>(r.cumulative_cloud);
     }
     if (session.has_ground_truth) {
       const geometry::Cloud empty;
@@ -402,6 +411,7 @@ void Engine::run(const Job& job) {
       r->acquired_step = std::move(maps.acquired_step);
       r->free_space_cloud = std::move(maps.free_space_cloud);
       r->has_maps = true;
+      r->contact_tree = std::make_shared<const geometry::KdTree>(r->cumulative_cloud);
     }
     publish(std::move(r));
   }

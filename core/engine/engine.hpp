@@ -29,6 +29,8 @@
 #include "core/common/result.hpp"
 #include "core/database/database.hpp"
 #include "core/engine/metrics.hpp"
+#include "core/engine/worker_priority.hpp"
+#include "core/geometry/kd_tree.hpp"
 #include "core/mapping/mapping_params.hpp"
 #include "core/recognition/recognition_params.hpp"
 #include "core/recognition/recognizer.hpp"
@@ -54,6 +56,9 @@ struct StepResult {
   geometry::Cloud cumulative_cloud;  // PC_cum,t (believed world frame)
   std::vector<int> acquired_step;    // per cumulative point: step it was first acquired at
   geometry::Cloud free_space_cloud;  // PC_free,t (Eq 3.4)
+  // A k-d tree over cumulative_cloud, built in the worker when the maps are filled (the viewer's
+  // residual colours query it instead of building one on the GUI thread); nullptr without maps.
+  std::shared_ptr<const geometry::KdTree> contact_tree;
   std::vector<recognition::TrackedHypothesis> hypotheses;  // ranked, best first (ids, histories)
   std::vector<std::string> object_names;                   // database name of each hypothesis's object
   StepTimings times;
@@ -69,6 +74,10 @@ struct RunOptions {
   // recomputed. The session passed to start() must already have them applied
   // (annotation::annotated_session).
   std::string annotation_hash;
+  // The worker's nice value (worker_priority.hpp), inherited by the threads it starts; -1 leaves
+  // the caller's (the CLI, headless renders). The interactive viewer passes kWorkerNice so that its
+  // frames keep their core while the engine runs.
+  int worker_nice = -1;
 };
 
 enum class RunState { idle, running, finished, cancelled, failed };
@@ -83,10 +92,11 @@ struct RunSummary {
   int published = 0;         // snapshots published
   int recognizer_steps = 0;  // Recognizer::step calls made (0 when served from cache)
   bool from_cache = false;
-  bool stored = false;      // the run was written to the session's results table
-  std::string store_error;  // why it was not (read-only file, locked, ...); empty otherwise
-  std::string cache_error;  // a stored run that could not be used (corrupt payload, ...)
-  std::string error;        // state == failed
+  bool stored = false;         // the run was written to the session's results table
+  std::string store_error;     // why it was not (read-only file, locked, ...); empty otherwise
+  std::string cache_error;     // a stored run that could not be used (corrupt payload, ...)
+  std::string error;           // state == failed
+  std::string priority_error;  // RunOptions::worker_nice could not be set (the run goes on)
 };
 
 // The revision of what the mapping and recognition code computes for given inputs. Stored with every
