@@ -229,6 +229,7 @@ void draw_toolbar(ScenePanelState& s) {
     s.opacity_slider = DrawnSlider{a.x, a.y, b.x, b.y, fit.text_width, padding, content_right};
   }
   checkbox_in_row("hypothesis", &l.hypothesis);
+  note_item("scene.layer.hypothesis");
   checkbox_in_row("ground truth", &l.ground_truth);
   checkbox_in_row("points", &l.hypothesis_points);
   checkbox_in_row("mesh", &l.surface.mesh);

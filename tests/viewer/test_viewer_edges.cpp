@@ -86,12 +86,17 @@ PixelBox find_pixels(const cv::Mat& bgr, Pred pred) {
 bool magenta(int r, int g, int b) { return r > 140 && b > 140 && g < 110; }  // the edge colours
 bool red(int r, int g, int b) { return r > 230 && g < 45 && b < 45; }        // an unexplored end point
 
+// In the 3-D Scene the selected hypothesis's mesh is hidden first (both renders): where recognition
+// places the box depends on the method's results, and it can cover the edge points.
 CommandRun render_edges(const fs::path& scratch, const std::string& panel, bool toggle,
                         const std::string& out) {
+  nlohmann::json script = nlohmann::json::array({{{"frames", 2}}});
+  if (panel == "scene") script.push_back({{"click", "scene.layer.hypothesis"}});
+  if (toggle) script.push_back({{"click", panel + ".edges"}});
+  script.push_back({{"frames", 2}});
   std::string input;
-  if (toggle) {
-    write_json(scratch / (out + ".script.json"),
-               nlohmann::json{{{"frames", 2}}, {{"click", panel + ".edges"}}, {{"frames", 2}}});
+  if (script.size() > 2) {
+    write_json(scratch / (out + ".script.json"), script);
     input = " --input " + (scratch / (out + ".script.json")).string();
   }
   return render((scratch / "edge.hsession").string() + " --db " + (data_dir() / "objects.hdb").string() +
