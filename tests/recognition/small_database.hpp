@@ -87,6 +87,15 @@ inline RecognitionParams fast_params() {
   return p;
 }
 
+// The movable method's suites: N = 15 triplets of 200 registrations, np = 20.
+inline RecognitionParams movable_params() {
+  RecognitionParams p = fast_params();
+  p.num_triplets_movable = 15;
+  p.registrations_per_triplet = 200;
+  p.num_hypotheses = 20;
+  return p;
+}
+
 // Built on first use (objects in parallel), then shared by every suite of the process.
 inline const database::Database& small_database() {
   static const database::Database db = [] {

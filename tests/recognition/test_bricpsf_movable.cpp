@@ -18,14 +18,6 @@ namespace {
 
 using namespace test_support;
 
-RecognitionParams movable_params() {
-  RecognitionParams p = fast_params();
-  p.num_triplets_movable = 15;
-  p.registrations_per_triplet = 200;
-  p.num_hypotheses = 20;
-  return p;
-}
-
 // The object moves by this (object frame) between steps: 4-5 mm and ~0.05 rad, within max_motion.
 Pose step_motion() { return geometry::pose_from_xyz_rpy(0.004, 0.002, -0.003, 0.03, -0.02, 0.04); }
 

@@ -18,14 +18,6 @@ namespace {
 
 using namespace test_support;
 
-RecognitionParams movable_params() {
-  RecognitionParams p = fast_params();
-  p.num_triplets_movable = 15;
-  p.registrations_per_triplet = 200;
-  p.num_hypotheses = 20;
-  return p;
-}
-
 StepOutput movable_step(Recognizer& r, int t, const Cloud& pc_new) {
   StepInput in;
   in.step = t;
