@@ -13,8 +13,6 @@ class vtkRenderer;
 
 namespace haptoscope::widgets {
 
-struct PartsStepView;
-
 class PartsSceneLayer {
  public:
   explicit PartsSceneLayer(vtkRenderer* renderer);

@@ -74,11 +74,15 @@ Status ViewerModel::restart_engine() {
   engine::RunOptions options;
   options.annotation_hash = annotation::results_hash(*session_, run_annotations_);
   options.worker_nice = worker_nice_;
-  if (method_ == recognition::Method::parts) {  // the parts views are not part of a stored run
-    options.use_cache = false;
-    options.store = false;
+  if (method_ == recognition::Method::parts) {  // stored and served like any method (parts_run.hpp)
+    options.extension = parts_run_->prepare(&run_session_, database_path_, params_);
+    if (!options.extension) {
+      log_.error("recognition by parts not started: " + parts_run_->error());
+      return Error{parts_run_->error()};
+    }
+  } else {
+    parts_run_->clear();
   }
-  parts_run_->prepare(&run_session_, database_path_);
   Status started = engine_.start(run_session_, *database_, method_, params_, std::nullopt, options);
   summary_ = engine_.summary();
   last_state_ = summary_.state;

@@ -72,6 +72,11 @@ const char* to_string(RunState state) {
   return "unknown";
 }
 
+std::string results_revision(const MethodExtension* extension) {
+  return extension == nullptr ? std::string(kResultsRevision)
+                              : std::string(kResultsRevision) + "+" + extension->revision();
+}
+
 mapping::MappingParams mapping_params_for(const recognition::RecognitionParams& params) {
   mapping::MappingParams m;
   m.voxel_leaf = params.voxel_leaf;
@@ -150,7 +155,7 @@ Status Engine::start(const session::Session& session, const database::Database& 
   job.db = &db;
   job.method = method;
   job.params = params;
-  job.params_hash = recognition::params_hash(params);
+  job.params_hash = options.extension ? options.extension->params_hash() : recognition::params_hash(params);
   job.seed = seed.value_or(session.metadata.seed);
   job.options = options;
   if (session.has_ground_truth)
@@ -236,8 +241,9 @@ bool Engine::serve_from_cache(const Job& job) {
   const session::StoredRun& run = **loaded;
   if (run.steps.size() != session.steps.size() || run.seed != job.seed ||
       run.database != db.info.content_hash || run.annotations != job.options.annotation_hash ||
-      run.revision != kResultsRevision)
+      run.revision != results_revision(job.options.extension.get()))
     return false;  // another seed / database / annotations / code revision / a grown session: recompute
+  MethodExtension* extension = job.options.extension.get();
 
   // Convert everything first, so a stored run naming an unknown object publishes nothing.
   std::vector<std::shared_ptr<StepResult>> results;
@@ -270,8 +276,9 @@ bool Engine::serve_from_cache(const Job& job) {
       t.hypothesis.evaluation.wt_cont = h.wt_cont;
       t.hypothesis.evaluation.wt_free = h.wt_free;
       t.hypothesis.evaluation.log_weight = h.log_weight;
-      t.hypothesis.origin = h.origin == "evolved" ? recognition::HypothesisOrigin::evolved
-                                                  : recognition::HypothesisOrigin::ransac;
+      t.hypothesis.origin = h.origin == "evolved"        ? recognition::HypothesisOrigin::evolved
+                            : h.origin == "part-fitting" ? recognition::HypothesisOrigin::part_fitting
+                                                         : recognition::HypothesisOrigin::ransac;
       t.hypothesis.origin_step = h.origin_step;
       recognition::HypothesisStepRecord rec;
       rec.step = s.step;
@@ -286,6 +293,14 @@ bool Engine::serve_from_cache(const Job& job) {
       t.history = history;
       r->hypotheses.push_back(std::move(t));
       r->object_names.push_back(h.object);
+    }
+    if (extension != nullptr) {  // every step of an extension's run carries its detail
+      const std::string where = session.path + ": results, step " + std::to_string(s.step) + ": ";
+      if (s.detail_json.empty())
+        return note(where + "detail: missing (a " + run.method + " run stores one per step)");
+      auto detail = extension->decode(s.step, s.detail_json, db);
+      if (!detail) return note(where + detail.error().message);
+      r->detail = std::move(*detail);
     }
     results.push_back(std::move(r));
   }
@@ -321,6 +336,7 @@ bool Engine::serve_from_cache(const Job& job) {
       r.metrics =
           step_metrics(r.hypotheses, job.true_object, pts, session.ground_truth.T_world_object[k], tree);
     }
+    if (extension != nullptr) r.detail = extension->restore(r, r.detail);
     publish(std::move(results[k]));
   }
   std::lock_guard lock(mutex_);
@@ -406,6 +422,11 @@ void Engine::run(const Job& job) {
       r->metrics = step_metrics(r->hypotheses, job.true_object, true_points,
                                 session.ground_truth.T_world_object[k], true_tree);
     stored.push_back(to_stored(*r));
+    if (MethodExtension* extension = job.options.extension.get()) {
+      r->detail = extension->take_detail(static_cast<int>(k));
+      if (!r->detail) return fail("step " + std::to_string(k) + ": the method gave no step detail");
+      stored.back().detail_json = extension->encode(*r->detail);
+    }
     if (job.options.maps) {
       r->cumulative_cloud = std::move(maps.cumulative_cloud);
       r->acquired_step = std::move(maps.acquired_step);
@@ -427,11 +448,12 @@ void Engine::run(const Job& job) {
     session::StoredRun run;
     run.method = recognition::to_string(job.method);
     run.params_hash = job.params_hash;
-    run.params_json = recognition::params_to_json(job.params);
+    run.params_json = job.options.extension ? job.options.extension->params_json()
+                                            : recognition::params_to_json(job.params);
     run.seed = job.seed;
     run.database = db.info.content_hash;
     run.annotations = job.options.annotation_hash;
-    run.revision = kResultsRevision;
+    run.revision = results_revision(job.options.extension.get());
     run.steps = std::move(stored);
     Status s = session::store_results(session.path, run);
     stored_ok = s.ok();

@@ -47,6 +47,12 @@ struct StepTimings {
   double total_ms = 0.0;        // mapping + recognition
 };
 
+// A method's own per-step results beyond the ranked hypotheses (recognition by parts: regions, part
+// matches, part-fitting hypotheses, the request; core/parts/parts_engine.hpp). Immutable once published.
+struct StepDetail {
+  virtual ~StepDetail() = default;
+};
+
 struct StepResult {
   int step = 0;
   int steps = 0;  // steps in the session
@@ -63,6 +69,39 @@ struct StepResult {
   std::vector<std::string> object_names;                   // database name of each hypothesis's object
   StepTimings times;
   std::optional<GroundTruthMetrics> metrics;  // when the session has ground truth
+  std::shared_ptr<const StepDetail> detail;   // RunOptions::extension's per-step results (else nullptr)
+};
+
+// A method whose results are more than RecognitionParams and ranked hypotheses (recognition by parts,
+// core/parts/parts_engine.hpp), given to one run through RunOptions::extension. The engine stores and
+// serves its runs like any method's, keyed by (method, params_hash()) with the revision
+// kResultsRevision + "+" + revision(); every stored step carries the extension's detail. Called on the
+// engine's worker only.
+class MethodExtension {
+ public:
+  virtual ~MethodExtension() = default;
+  // The run's whole parameters (stored as params_json) and their hash (the cache key; replaces
+  // recognition::params_hash of the RecognitionParams given to start()).
+  [[nodiscard]] virtual std::string params_json() const = 0;
+  [[nodiscard]] virtual std::string params_hash() const = 0;
+  // The revision of what the method computes beyond the engine's ("parts.p1"): a stored run of
+  // another revision is recomputed, never read.
+  [[nodiscard]] virtual std::string revision() const = 0;
+  // After the recogniser's step `step` of a computed run: that step's detail (nullptr fails the run).
+  [[nodiscard]] virtual std::shared_ptr<const StepDetail> take_detail(int step) = 0;
+  // The detail serialised for the results table (one JSON object as text).
+  [[nodiscard]] virtual std::string encode(const StepDetail& detail) const = 0;
+  // A stored step's detail back; every step of a stored run is decoded before any is published, and
+  // an error (naming the field) makes the engine recompute the run (RunSummary::cache_error).
+  [[nodiscard]] virtual Result<std::shared_ptr<const StepDetail>> decode(
+      int step, const std::string& json, const database::Database& db) const = 0;
+  // Before a stored step is published, in step order, with its maps filled when RunOptions::maps: the
+  // detail to publish (e.g. with geometry rebuilt from the maps). Default: the decoded one.
+  [[nodiscard]] virtual std::shared_ptr<const StepDetail> restore(const StepResult& result,
+                                                                  std::shared_ptr<const StepDetail> decoded) {
+    (void)result;
+    return decoded;
+  }
 };
 
 struct RunOptions {
@@ -78,6 +117,9 @@ struct RunOptions {
   // the caller's (the CLI, headless renders). The interactive viewer passes kWorkerNice so that its
   // frames keep their core while the engine runs.
   int worker_nice = -1;
+  // A method with its own per-step results and parameters (recognition by parts); nullptr for the
+  // whole-object methods. Shared with the caller, used by this run only.
+  std::shared_ptr<MethodExtension> extension;
 };
 
 enum class RunState { idle, running, finished, cancelled, failed };
@@ -106,6 +148,9 @@ struct RunSummary {
 // patch-border mask. r4: ICP stops on a 0.1 mm point motion (icp_convergence is a length), the movable
 // method's d_outlier_movable and its own ICP iteration cap, per-object Batch RANSAC candidate buckets.
 inline constexpr const char* kResultsRevision = "r4";
+
+// The revision stored with a run: kResultsRevision, "+" the extension's revision when there is one.
+[[nodiscard]] std::string results_revision(const MethodExtension* extension);
 
 // RecognitionParams -> the mapper's parameters (the fusion and free-space names they share).
 [[nodiscard]] mapping::MappingParams mapping_params_for(const recognition::RecognitionParams& params);

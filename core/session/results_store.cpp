@@ -169,6 +169,10 @@ std::string step_payload_json(const StoredStep& step) {
     hyps.push_back(std::move(o));
   }
   j["hypotheses"] = std::move(hyps);
+  if (!step.detail_json.empty()) {
+    json detail = json::parse(step.detail_json, nullptr, false);
+    j["detail"] = detail.is_object() ? std::move(detail) : json(step.detail_json);  // read back as an error
+  }
   return j.dump();
 }
 
@@ -203,9 +207,14 @@ Result<StoredStep> parse_step_payload(const std::string& text) {
          r.get(o, "origin", h.origin) && r.get(o, "origin_step", h.origin_step) &&
          r.get(o, "icp_correction", h.icp_correction);
     if (!ok) return Error{where + "." + r.what};
-    if (h.origin != "ransac" && h.origin != "evolved")
-      return Error{where + ".origin: expected \"ransac\" or \"evolved\", got \"" + h.origin + "\""};
+    if (h.origin != "ransac" && h.origin != "evolved" && h.origin != "part-fitting")
+      return Error{where + ".origin: expected \"ransac\", \"evolved\" or \"part-fitting\", got \"" +
+                   h.origin + "\""};
     s.hypotheses.push_back(std::move(h));
+  }
+  if (auto detail = j.find("detail"); detail != j.end()) {  // optional (engine::MethodExtension)
+    if (!detail->is_object()) return Error{"payload: detail: expected an object"};
+    s.detail_json = detail->dump();
   }
   return s;
 }

@@ -21,7 +21,7 @@ struct StoredHypothesis {
   std::string object;    // database object name
   double weight = 0.0, wt_cont = 0.0, wt_free = 0.0, log_weight = 0.0;
   std::array<double, 16> T_world_object{};  // row-major
-  std::string origin;                       // "ransac" | "evolved"
+  std::string origin;                       // "ransac" | "evolved" | "part-fitting"
   int origin_step = -1;
   std::array<double, 16> icp_correction{};  // row-major, world frame: T_after = correction * T_before
 };
@@ -38,6 +38,10 @@ struct StoredStep {
   double time_ms = 0.0;  // whole step (mapping + recognition)
   StoredStageTimes stages;
   std::vector<StoredHypothesis> hypotheses;  // ranked, best first
+  // A method's own per-step results (engine::MethodExtension; recognition by parts: regions, part
+  // matches, part-fitting hypotheses, request): one JSON object as text, stored as the payload's
+  // "detail" member; "" = none. Its content is the method's (versioned by its own "format").
+  std::string detail_json;
 };
 
 struct StoredRun {
