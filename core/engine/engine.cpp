@@ -288,9 +288,13 @@ bool Engine::serve_from_cache(const Job& job) {
       rec.log_weight = h.log_weight;
       rec.rank = h.rank - 1;
       rec.icp_correction = geometry::from_row_major(h.icp_correction);
-      auto& history = histories[h.id];
-      history.push_back(rec);
-      t.history = history;
+      if (t.hypothesis.origin == recognition::HypothesisOrigin::part_fitting) {
+        t.history = {rec};  // per-step hypotheses (id = rank): no lineage over steps, as computed
+      } else {
+        auto& history = histories[h.id];
+        history.push_back(rec);
+        t.history = history;
+      }
       r->hypotheses.push_back(std::move(t));
       r->object_names.push_back(h.object);
     }
