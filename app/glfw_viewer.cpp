@@ -14,6 +14,7 @@
 
 #include "widgets/export_recipe.hpp"
 #include "widgets/figure_recipe.hpp"
+#include "widgets/frame_pacing.hpp"
 #include "widgets/imgui_renderer.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/user_config.hpp"
@@ -32,6 +33,23 @@ void on_glfw_error(int code, const char* text) { glfw_error = std::to_string(cod
 // (imgui.ini) and the recent files are saved as on File > Quit.
 volatile std::sig_atomic_t stop_requested = 0;
 void on_stop_signal(int) { stop_requested = 1; }
+
+// Input events seen since the last frame (frame pacing, widgets/frame_pacing.hpp). The callbacks are
+// installed before ImGui's GLFW backend, which chains them (the cursor, size and refresh ones it does
+// not install at all).
+bool input_seen = true;
+void note_input() { input_seen = true; }
+void install_input_callbacks(GLFWwindow* window) {
+  glfwSetCursorPosCallback(window, [](GLFWwindow*, double, double) { note_input(); });
+  glfwSetMouseButtonCallback(window, [](GLFWwindow*, int, int, int) { note_input(); });
+  glfwSetScrollCallback(window, [](GLFWwindow*, double, double) { note_input(); });
+  glfwSetKeyCallback(window, [](GLFWwindow*, int, int, int, int) { note_input(); });
+  glfwSetCharCallback(window, [](GLFWwindow*, unsigned int) { note_input(); });
+  glfwSetWindowFocusCallback(window, [](GLFWwindow*, int) { note_input(); });
+  glfwSetCursorEnterCallback(window, [](GLFWwindow*, int) { note_input(); });
+  glfwSetFramebufferSizeCallback(window, [](GLFWwindow*, int, int) { note_input(); });
+  glfwSetWindowRefreshCallback(window, [](GLFWwindow*) { note_input(); });
+}
 
 std::filesystem::path self_directory() {
   std::error_code ec;
@@ -91,6 +109,7 @@ Status run_glfw_viewer(const ViewOptions& options) {
   glfwSwapInterval(1);
 
   widgets::create_imgui_context({1.0f, widgets::user_config_file("imgui.ini")});
+  install_input_callbacks(window);  // before the backend: it chains them
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   if (Status s = widgets::init_gl_renderer(); !s) {
     ImGui_ImplGlfw_Shutdown();
@@ -101,8 +120,9 @@ Status run_glfw_viewer(const ViewOptions& options) {
   }
   {
     auto model = std::make_unique<widgets::ViewerModel>();
-    model->set_worker_nice(engine::kWorkerNice);      // the recognition yields the CPU to the frames
-    auto ui = std::make_unique<widgets::ViewerUi>();  // holds GL resources: destroyed before the context
+    model->set_worker_nice(engine::kWorkerNice);  // after a run's first step, the worker yields to the frames
+    model->set_on_publish([] { glfwPostEmptyEvent(); });  // a published step wakes the loop at once
+    auto ui = std::make_unique<widgets::ViewerUi>();      // holds GL resources: destroyed before the context
     if (Status s = ui->recent.load(widgets::user_config_file("recent.json")); !s)
       model->log().error("recent files: " + s.error().message + " (kept as " + ui->recent.path +
                          ".bad; starting a new list)");
@@ -114,9 +134,17 @@ Status run_glfw_viewer(const ViewOptions& options) {
     bool quit = false;
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
+    int frames_since_input = 0;
     while (!quit && !stop_requested && !glfwWindowShouldClose(window)) {
-      // Wake at least every 50 ms so that engine results and playback show without input events.
-      glfwWaitEventsTimeout(ui->playing || model->engine_running() ? 0.016 : 0.05);
+      // Sleep until input, a published step (set_on_publish) or the pacing timeout (frame_pacing.hpp).
+      const double wait =
+          widgets::frame_wait_seconds({ui->playing, model->engine_running(), frames_since_input});
+      if (wait > 0.0)
+        glfwWaitEventsTimeout(wait);
+      else
+        glfwPollEvents();
+      frames_since_input = input_seen ? 0 : frames_since_input + 1;
+      input_seen = false;
       ImGui_ImplGlfw_NewFrame();
       widgets::begin_imgui_frame();
       quit = widgets::draw_viewer_frame(*model, *ui).quit;

@@ -32,10 +32,12 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,7 @@
 #include "core/database/database_build.hpp"
 #include "core/sensor/sensor_layouts.hpp"
 #include "core/session/session_store.hpp"
+#include "widgets/frame_pacing.hpp"
 #include "widgets/imgui_renderer.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/viewer_frame.hpp"
@@ -77,9 +80,21 @@ double percentile(std::vector<double> v, double p) {
 struct Viewer {
   widgets::ViewerModel model;
   widgets::ViewerUi ui;
+  // The GLFW loop's wake-up (app/glfw_viewer.cpp): a published step posts an empty event, which ends
+  // glfwWaitEventsTimeout at once; here it ends wait_for_next_frame() the same way. An event posted
+  // while a frame is drawn is kept, as GLFW keeps it in its queue.
+  std::mutex wake_mutex;
+  std::condition_variable wake;
+  bool woken = false;
+  int frames_since_input = widgets::kFramesAfterInput;  // no input yet
   Viewer() {
     ui.headless = true;
     model.set_worker_nice(engine::kWorkerNice);  // as the GLFW viewer (app/glfw_viewer.cpp)
+    model.set_on_publish([this] {
+      std::lock_guard lock(wake_mutex);
+      woken = true;
+      wake.notify_one();
+    });
     widgets::PanelContext ctx{model, ui};
     widgets::load_scene_settings(ctx, {{"layers", {{"free_space", true}}}});  // free-space voxels shown
   }
@@ -91,6 +106,18 @@ struct Viewer {
     glFinish();
     return ms_since(t0);
   }
+  // The GLFW loop's sleep before a frame, without input events: frame_wait_seconds()
+  // (widgets/frame_pacing.hpp) or until a step is published, as glfwWaitEventsTimeout there.
+  void wait_for_next_frame() {
+    const double wait = widgets::frame_wait_seconds({ui.playing, model.engine_running(), frames_since_input});
+    std::unique_lock lock(wake_mutex);
+    if (wait > 0.0) wake.wait_for(lock, std::chrono::duration<double>(wait), [this] { return woken; });
+    woken = false;
+    lock.unlock();
+    ++frames_since_input;
+  }
+  // An input event (a parameter edit) in the last frame: the next frames are drawn at once.
+  void note_input() { frames_since_input = 0; }
 };
 
 // The dense session (see the header): a 0.54 m crate (centre (0, 0, 0.27), on the ground) whose five
@@ -228,7 +255,11 @@ OpenTimes open_session_timed(Viewer& v, const std::string& session) {
   if (Status s = v.model.open_session(session); !s) die(s.error().message);
   v.frame();
   t.first_frame_ms = ms_since(t0);
-  for (int i = 0; i < 100000 && !v.model.current(); ++i) v.frame();
+  v.note_input();  // opening is an input event; then the GLFW loop's pacing
+  for (int i = 0; i < 100000 && !v.model.current(); ++i) {
+    v.wait_for_next_frame();
+    v.frame();
+  }
   t.first_results_ms = ms_since(t0);
   t.from_cache = v.model.run_summary().from_cache;
   return t;
@@ -238,7 +269,15 @@ OpenTimes open_session_timed(Viewer& v, const std::string& session) {
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // figures show as they come (runs are long under load)
-  const std::string object = argc > 1 ? argv[1] : "hex_nut";
+  std::string object = "hex_nut";
+  int play_only = 0;  // --play N: only play the cached steps N times (for perf), then exit
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--play" && i + 1 < argc)
+      play_only = std::atoi(argv[++i]);
+    else
+      object = a;
+  }
   // One folder per process: two builds can run side by side (A/B in the same window).
   const fs::path dir = fs::temp_directory_path() / ("bench_viewer_frame." + std::to_string(getpid()));
   fs::create_directories(dir);
@@ -276,6 +315,20 @@ int main(int argc, char** argv) {
     std::printf("step %d: %zu contact points (cumulative), %zu free-space points shown; full run %.1f s\n",
                 last, snap->cumulative_cloud.size(), snap->free_space_cloud.size(), run_s);
 
+    if (play_only > 0) {  // perf: only new-step frames (cached results, a new step every frame)
+      std::vector<double> t;
+      for (int r = 0; r < play_only; ++r)
+        for (int k = 0; k <= last; ++k) {
+          warm->model.set_step(k);
+          t.push_back(warm->frame());
+        }
+      print_times("engine idle, a new step every frame (layers rebuilt)", t);
+      warm.reset();
+      widgets::shutdown_gl_renderer();
+      widgets::destroy_imgui_context();
+      fs::remove_all(dir);
+      return 0;
+    }
     // 1. Frame times. Baseline: engine idle, last step (cached results).
     std::printf("frame time at %dx%d (whole window, OSMesa llvmpipe):\n", kWidth, kHeight);
     const std::vector<double> idle = frames_until(
@@ -288,25 +341,51 @@ int main(int argc, char** argv) {
     }
     print_times("engine idle, a new step every frame (layers rebuilt)", playing);
 
-    // The engine re-runs (new parameter hash), the view follows the newest computed step.
+    // The engine re-runs (new parameter hash), the view follows the newest computed step. The loop is
+    // the GLFW viewer's (wait_for_next_frame: frames when a step is published, else every
+    // kRunningWaitSeconds), so the worker gets the CPU the real viewer leaves it: how many steps
+    // reach the screen and how long the re-run takes are printed beside the frame times, against the
+    // cold open's run (the worker alone, no frames drawn).
     recognition::RecognitionParams changed = warm->model.params();
-    changed.num_triplets += 1;
-    warm->model.set_params(changed);
-    std::vector<double> rerun, rerun_new_step;  // all frames; the frames that showed a new step
-    std::shared_ptr<const engine::StepResult> shown;
-    while (warm->model.engine_running() && rerun.size() < 5000) {
-      if (warm->model.published() > 0) warm->model.set_step(warm->model.published() - 1);
-      rerun.push_back(warm->frame());
-      if (warm->model.current() != shown) rerun_new_step.push_back(rerun.back());
-      shown = warm->model.current();
-    }
-    print_times("engine re-running, view follows the newest step", rerun);
-    print_times("  of which the frames showing a new step (3-D rebuilt)", rerun_new_step);
+    const auto rerun_pass = [&](const char* what, bool back_to_back, double max_seconds) {
+      changed.num_triplets += 1;
+      const auto t0 = Clock::now();
+      warm->model.set_params(changed);
+      warm->note_input();                 // the edit was an input event
+      std::vector<double> all, new_step;  // all frames; the frames that showed a new step
+      std::shared_ptr<const engine::StepResult> shown;
+      int reached = 0;
+      while (warm->model.engine_running() && ms_since(t0) < 1000.0 * max_seconds) {
+        if (!back_to_back) warm->wait_for_next_frame();
+        if (warm->model.published() > 0) warm->model.set_step(warm->model.published() - 1);
+        all.push_back(warm->frame());
+        if (warm->model.current() && warm->model.current() != shown) {
+          new_step.push_back(all.back());
+          ++reached;
+        }
+        shown = warm->model.current();
+      }
+      const double wall_s = ms_since(t0) / 1000.0;
+      const bool done = !warm->model.engine_running();
+      std::printf("  %s:\n", what);
+      print_times("  all frames", all);
+      print_times("  the frames showing a new step (3-D rebuilt)", new_step);
+      std::printf("    new steps on screen %d of %d; re-run %s %.1f s (the worker alone: %.1f s)\n", reached,
+                  warm->model.steps(), done ? "finished in" : "NOT finished after", wall_s, run_s);
+      warm->model.cancel_engine();
+      warm->model.wait_for_run();
+      return all;
+    };
+    const std::vector<double> rerun = rerun_pass(
+        "engine re-running, view follows the newest step, frames paced as the GLFW loop", false, 120.0);
     const double p95_idle = percentile(idle, 0.95), p95_rerun = percentile(rerun, 0.95);
     std::printf("  re-running / idle p95: %.2fx; budget p95 <= 33 ms: %s (%.1f ms)\n",
                 p95_idle > 0 ? p95_rerun / p95_idle : 0.0, p95_rerun <= 33.0 ? "met" : "NOT met", p95_rerun);
+    (void)rerun_pass("engine re-running, frames back to back for 20 s (the old bench's loop: no pacing)",
+                     true, 20.0);
 
-    // 2. Parameter change to the first updated step on screen (step 0 shown; each value is new).
+    // 2. Parameter change to the first updated step on screen (step 0 shown; each value is new), in
+    // the GLFW loop: the edit is an input event, then frames are paced until the step is published.
     warm->model.set_step(0);
     warm->model.wait_for_run();
     warm->frame();
@@ -317,8 +396,12 @@ int main(int argc, char** argv) {
       const auto t0 = Clock::now();
       warm->model.set_params(changed);  // cancels the running run (joins its worker) and starts anew
       restart.push_back(ms_since(t0));
-      (void)frames_until(
-          *warm, [&] { return warm->model.current() && warm->model.current() != before; }, 100000);
+      warm->note_input();
+      for (int f = 0; f < 100000; ++f) {
+        warm->wait_for_next_frame();
+        warm->frame();
+        if (warm->model.current() && warm->model.current() != before) break;
+      }
       latency.push_back(ms_since(t0));
       compute.push_back(warm->model.current()->times.total_ms);  // the worker's step 0 (wall time)
       mapping.push_back(warm->model.current()->times.mapping_ms);

@@ -9,7 +9,17 @@
 
 namespace haptoscope::widgets {
 
-ViewerModel::ViewerModel() { engine_.set_recognizer_factory(parts_run_->factory()); }
+ViewerModel::ViewerModel() {
+  engine_.set_recognizer_factory(parts_run_->factory());
+  engine_.set_progress([this](int, int) { on_worker_publish(); });
+}
+
+void ViewerModel::on_worker_publish() {
+  if (on_publish_) on_publish_();  // still at the priority the step was computed at
+  const int nice = worker_nice_.load();
+  if (nice >= 0 && engine::current_thread_nice() < nice)  // after the run's first step (header)
+    if (!engine::set_current_thread_nice(nice)) priority_failed_.store(true);
+}
 
 ViewerModel::~ViewerModel() {
   engine_.cancel();
@@ -73,7 +83,8 @@ Status ViewerModel::restart_engine() {
   run_session_ = annotation::annotated_session(*session_, run_annotations_);
   engine::RunOptions options;
   options.annotation_hash = annotation::results_hash(*session_, run_annotations_);
-  options.worker_nice = worker_nice_;
+  // options.worker_nice stays -1: the first step runs at the GUI's priority, then the worker lowers its
+  // own to worker_nice_ (on_worker_publish).
   if (method_ == recognition::Method::parts) {  // stored and served like any method (parts_run.hpp)
     options.extension = parts_run_->prepare(&run_session_, database_path_, params_);
     if (!options.extension) {
@@ -141,6 +152,9 @@ void ViewerModel::select_hypothesis(std::int64_t id) { selected_id_ = id; }
 std::shared_ptr<const engine::StepResult> ViewerModel::snapshot(int step) const { return engine_.at(step); }
 
 void ViewerModel::poll() {
+  if (priority_failed_.exchange(false))
+    log_.warning("the recognition worker could not lower its priority (nice " +
+                 std::to_string(worker_nice_.load()) + "): frames may slow down while it runs");
   published_ = engine_.published();
   if (!current_ || current_->step != step_) current_ = engine_.at(step_);
   summary_ = engine_.summary();

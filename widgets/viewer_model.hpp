@@ -4,7 +4,9 @@
 // selected hypothesis. poll() reads the engine's published snapshots without waiting; panels read
 // the model and never modify the engine directly (they call the model's actions).
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,9 +46,16 @@ class ViewerModel {
   void set_params(const recognition::RecognitionParams& params);  // restarts when ready
   void set_method(recognition::Method method);                    // restarts when ready
   void set_step(int step);                                        // clamped to the session's steps
-  // The engine worker's nice value for the next start (engine::RunOptions::worker_nice): the GLFW
-  // viewer passes engine::kWorkerNice so frames keep their core; -1 (default) leaves it unchanged.
-  void set_worker_nice(int nice) { worker_nice_ = nice; }
+  // The engine worker's nice value from the second published step of each run on (the GLFW viewer
+  // passes engine::kWorkerNice so frames keep their core; -1, the default, leaves it unchanged). The
+  // first step of a run, the one the user waits for after opening a session or changing a parameter,
+  // is computed at the GUI's priority; the worker lowers its own priority once it is published (from
+  // the engine's progress callback, on the worker; the threads it starts later inherit it).
+  void set_worker_nice(int nice) { worker_nice_.store(nice); }
+  // Called on the engine's worker after each published step (the GLFW viewer posts an empty event
+  // there, so its loop draws the step at once instead of at its next timeout). Set it before the first
+  // session opens; it must be thread-safe.
+  void set_on_publish(std::function<void()> on_publish) { on_publish_ = std::move(on_publish); }
   void select_hypothesis(std::int64_t id);  // -1: none
 
   // Once per frame: takes the engine's newest state (never blocks on the worker).
@@ -133,7 +142,10 @@ class ViewerModel {
   recognition::RecognitionParams params_;
   int step_ = 0;
   std::int64_t selected_id_ = -1;
-  int worker_nice_ = -1;
+  std::atomic<int> worker_nice_{-1};
+  std::atomic<bool> priority_failed_{false};  // the worker could not lower its priority (logged by poll)
+  std::function<void()> on_publish_;
+  void on_worker_publish();  // the engine's progress callback (worker thread)
   std::shared_ptr<const engine::StepResult> current_;
   int published_ = 0;
   engine::RunSummary summary_;
