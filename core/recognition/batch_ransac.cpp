@@ -14,6 +14,7 @@
 #include "core/recognition/arun.hpp"
 #include "core/recognition/candidate_triples.hpp"
 #include "core/recognition/evaluation.hpp"
+#include "core/recognition/geometric_triples.hpp"
 #include "core/recognition/hypothesis_ops.hpp"
 #include "core/recognition/triplet_sampling.hpp"
 
@@ -113,22 +114,33 @@ class ThreadBounds {
   std::vector<KeepBound> per_object_;
 };
 
+// The geometric registrations' inputs (geometric_registrations > 0): every first candidate and the
+// input normals (one per contact point).
+struct GeometricSearch {
+  int count = 0;  // registrations per triplet drawn by geometry (<= R)
+  std::optional<GeometricIndex> index;
+  const std::vector<Eigen::Vector3d>* normals = nullptr;
+};
+
 // Steps 2-4 for one triplet: pruning, R registrations, their evaluation. Appends to `out`.
 void run_triplet(int index, const TripletJob& job, const BatchRansacInput& input,
                  const database::Database& db, const RecognitionParams& params,
                  const EvaluationParams& eval_params, const EvaluationClouds& clouds,
-                 const Prescreen& prescreen, const HypothesisOps& ops, std::uint64_t seed,
-                 std::vector<Hypothesis>& out, ThreadTimes& times, ThreadBounds& keep) {
+                 const Prescreen& prescreen, const GeometricSearch& geometric, const HypothesisOps& ops,
+                 std::uint64_t seed, std::vector<Hypothesis>& out, ThreadTimes& times, ThreadBounds& keep) {
   const int num_objects = static_cast<int>(db.objects.size());
-  const int R = params.registrations_per_triplet;
+  const int R_all = params.registrations_per_triplet;
+  const int R = R_all - geometric.count;  // the FPFH-pruned registrations
 
   // Step 2: pruning — the W nearest database features of each triplet feature, by object.
   auto t0 = Clock::now();
   std::array<std::vector<features::FeatureMatch>, 3> pruned;
-  const std::array<features::Fpfh, 3> queries{*job.features[0], *job.features[1], *job.features[2]};
-  std::vector<std::vector<features::FeatureMatch>> matches =
-      db.feature_index.nearest(std::span<const features::Fpfh>(queries), params.pruning_neighbours);
-  for (int k = 0; k < 3; ++k) pruned[k] = std::move(matches[static_cast<std::size_t>(k)]);
+  if (R > 0) {
+    const std::array<features::Fpfh, 3> queries{*job.features[0], *job.features[1], *job.features[2]};
+    std::vector<std::vector<features::FeatureMatch>> matches =
+        db.feature_index.nearest(std::span<const features::Fpfh>(queries), params.pruning_neighbours);
+    for (int k = 0; k < 3; ++k) pruned[k] = std::move(matches[static_cast<std::size_t>(k)]);
+  }
   const PrunedCandidates candidates = bucket_candidates(pruned, num_objects);
   times.pruning += seconds_since(t0);
 
@@ -138,9 +150,9 @@ void run_triplet(int index, const TripletJob& job, const BatchRansacInput& input
   TripleSampler sampler(candidates, db, p_in, params.triplet_dist_tol);
   Rng rng(derive_seed(seed, kRegistrationPurpose, static_cast<std::uint64_t>(index)));
   // One registration: draws until a candidate triple gives a non-degenerate fit (object -> world).
-  const auto register_one = [&](int& obj) -> std::optional<RigidFit> {
+  const auto fit_first = [&](auto& triple_sampler, Rng& stream, int& obj) -> std::optional<RigidFit> {
     int attempts_left = kRegistrationAttempts;
-    while (std::optional<CandidateTriple> t = sampler.sample(rng, attempts_left)) {
+    while (std::optional<CandidateTriple> t = triple_sampler.sample(stream, attempts_left)) {
       const geometry::Cloud& coarse = db.objects[static_cast<std::size_t>(t->object)].model.coarse_points;
       const std::array<geometry::Vec3, 3> q_obj{coarse[t->points[0]], coarse[t->points[1]],
                                                 coarse[t->points[2]]};
@@ -152,6 +164,7 @@ void run_triplet(int index, const TripletJob& job, const BatchRansacInput& input
     }
     return std::nullopt;
   };
+  const auto register_one = [&](int& obj) { return fit_first(sampler, rng, obj); };
 
   // The registrations to evaluate: R draws (the thesis), or with a prescreen the R best of M draws.
   struct Registration {
@@ -203,8 +216,23 @@ void run_triplet(int index, const TripletJob& job, const BatchRansacInput& input
     times.registration += seconds_since(tr) - prescreen_s;
     times.evaluation += prescreen_s;
   }
+  if (geometric.count > 0) {  // the geometric registrations, after the FPFH-pruned ones, own stream
+    auto tr = Clock::now();
+    const std::vector<Eigen::Vector3d>& n = *geometric.normals;
+    GeometricTripleSampler geo(*geometric.index, db, p_in,
+                               {n[job.points[0]], n[job.points[1]], n[job.points[2]]},
+                               params.triplet_dist_tol, params.pair_normal_tolerance);
+    Rng geo_rng(derive_seed(seed, kGeometricPurpose, static_cast<std::uint64_t>(index)));
+    for (int s = 0; s < geometric.count; ++s) {
+      int obj = -1;
+      const std::optional<RigidFit> fit = fit_first(geo, geo_rng, obj);
+      registrations.push_back(fit ? std::optional<Registration>(Registration{obj, fit->T_target_source})
+                                  : std::nullopt);
+    }
+    times.registration += seconds_since(tr);
+  }
 
-  for (int s = 0; s < R; ++s) {
+  for (int s = 0; s < R_all; ++s) {
     const std::optional<Registration>& reg = registrations[static_cast<std::size_t>(s)];
     if (!reg) {
       ++times.failed;
@@ -215,7 +243,7 @@ void run_triplet(int index, const TripletJob& job, const BatchRansacInput& input
     // Step 4: evaluation of the input against the object (Eq 4.1/4.2, with free space Eq 5.1-5.4).
     auto te = Clock::now();
     Hypothesis h;
-    h.id = static_cast<std::int64_t>(index) * R + s;
+    h.id = static_cast<std::int64_t>(index) * R_all + s;
     h.object = obj;
     h.T_world_object = reg->T;
     if (input.keep > 0 || input.keep_per_object > 0) {
@@ -299,7 +327,8 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
   auto t_feat = Clock::now();
   std::vector<Eigen::Vector3d> own_normals;
   const std::vector<Eigen::Vector3d>* normals = input.normals;
-  if (normals == nullptr && input.features == nullptr) {
+  const int geometric_count = std::clamp(params.geometric_registrations, 0, params.registrations_per_triplet);
+  if (normals == nullptr && (input.features == nullptr || geometric_count > 0)) {
     own_normals =
         input_normals(cloud, params, input.viewpoints != nullptr ? *input.viewpoints : geometry::Cloud{});
     normals = &own_normals;
@@ -330,9 +359,11 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
   }
   if (st.triplets_sampled < N) st.message = "fewer triplets than num_triplets could be sampled";
 
-  // Features of the triplet points only (the thesis computes f1..f3), unless passed in.
+  // Features of the triplet points only (the thesis computes f1..f3), unless passed in or not pruned.
   std::vector<features::Fpfh> own_features;
-  if (input.features != nullptr) {
+  if (geometric_count >= params.registrations_per_triplet) {
+    // every registration is geometric: no feature is needed
+  } else if (input.features != nullptr) {
     for (TripletJob& j : jobs)
       for (int k = 0; k < 3; ++k) j.features[k] = &(*input.features)[j.points[k]];
   } else {
@@ -361,6 +392,12 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
     clouds.free_grid = &free_grid;
   }
   const Prescreen prescreen(params, clouds, eval_params);
+  GeometricSearch geometric;
+  if (geometric_count > 0) {
+    geometric.count = geometric_count;
+    geometric.index.emplace(db);
+    geometric.normals = normals;
+  }
   const int n_jobs = static_cast<int>(jobs.size());
   int n_threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   n_threads = std::min(n_threads, n_jobs);
@@ -380,8 +417,8 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
       const int i = next.fetch_add(1);
       if (i >= n_jobs) return;
       per_triplet[i].reserve(static_cast<std::size_t>(params.registrations_per_triplet));
-      run_triplet(i, jobs[i], input, db, params, eval_params, clouds, prescreen, ops, seed, per_triplet[i],
-                  thread_times[t], keep_bounds[t]);
+      run_triplet(i, jobs[i], input, db, params, eval_params, clouds, prescreen, geometric, ops, seed,
+                  per_triplet[i], thread_times[t], keep_bounds[t]);
     }
   };
   if (n_threads <= 1) {

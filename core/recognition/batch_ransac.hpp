@@ -2,7 +2,10 @@
 // Batch RANSAC (METHOD.md §4, thesis §4.3): N triplets of input points, each pruned to the W nearest
 // database features per point, R same-object registrations per triplet by Arun's SVD, every one
 // evaluated with evaluate() (Eq 4.1/4.2, with free space Eq 5.1-5.4). Returns the N*R (or fewer)
-// hypotheses best first.
+// hypotheses best first. With geometric_registrations G > 0 (a project choice), the last min(G, R) of
+// a triplet's R registrations take their candidates by geometry instead (geometric_triples.hpp: every
+// coarse point a first candidate, distances and the normals' point-pair angles), drawn from
+// derive_seed(seed, kGeometricPurpose, i); with G >= R no feature is computed or pruned.
 //
 // Determinism: triplet i draws from derive_seed(seed, kTripletPurpose, i) and its registrations from
 // derive_seed(seed, kRegistrationPurpose, i); triplets run on worker threads but are merged in triplet
@@ -27,6 +30,7 @@ class HypothesisOps;  // hypothesis_ops.hpp
 
 inline constexpr std::uint64_t kTripletPurpose = 0x7472697070ull;       // "tripp"
 inline constexpr std::uint64_t kRegistrationPurpose = 0x7265676973ull;  // "regis"
+inline constexpr std::uint64_t kGeometricPurpose = 0x67656f6d65ull;     // "geome": geometric registrations
 
 // Normals and FPFH of the input cloud (METHOD.md §3) at params.normal_radius / feature_radius.
 struct InputFeatures {

@@ -59,6 +59,12 @@ constexpr ParamDescriptor kTable[] = {
    "contact points (and the free space) are the triplet's registrations (not in the thesis; <= R: R draws)"},
   {"prescreen_points", &P::prescreen_points, "count", 1.0, 100000.0, false, "§4.3",
    "contact points (evenly strided over PC_cum) of the registration prescreen (not in the thesis)"},
+  {"geometric_registrations", &P::geometric_registrations, "count", 0.0, 1000000.0, false, "§4.3",
+   "of the R registrations per triplet, this many from candidates chosen by geometry (every coarse point a "
+   "first candidate; distances and normal point-pair angles; not in the thesis; 0: all FPFH-pruned)"},
+  {"pair_normal_tolerance", &P::pair_normal_tolerance, "rad", 0.0, kPi, true, "§4.3",
+   "the geometric candidates' normal point-pair angles match the input triplet's within this (not in the "
+   "thesis)"},
   {"d_thresh", &P::d_thresh, "m", 0.0, 0.5, true, "Eq 5.3",
    "free-space points closer than this to the object are penalised"},
   {"lambda", &P::lambda, "1", 0.0, 100.0, false, "Eq 5.4",
@@ -102,6 +108,9 @@ constexpr ParamDescriptor kTable[] = {
   {"d_outlier_movable", &P::d_outlier_movable, "m", 0.0, 1.0, true, "Eq 5.5",
    "Eq 4.1 outlier distance of the movable method's contact weight (its scale against the Eq 5.5 "
    "penalties; not in the thesis)"},
+  {"sigma_point_movable", &P::sigma_point_movable, "m", 0.0, 1.0, false, "§5.5",
+   "std dev of a contact point's distance to the object in the movable motion estimate, weighed against the "
+   "motion prior N(0, max_motion / 3) (0: the thesis's point-to-point ICP; not in the thesis)"},
 };
 // clang-format on
 

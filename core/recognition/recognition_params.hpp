@@ -39,6 +39,11 @@ struct RecognitionParams {
   int registration_candidates = 0;      // M: candidate registrations drawn per triplet, the R best on a
                                         // prescreen subsample are kept (<= R: R draws, the thesis; not in it)
   int prescreen_points = 32;            // contact points of that prescreen subsample (not in the thesis)
+  int geometric_registrations = 0;  // of the R registrations per triplet, this many from candidates chosen
+                                    // by geometry, every coarse point a first candidate (the rest FPFH-
+                                    // pruned; 0: the thesis; not in it; geometric_triples.hpp)
+  double pair_normal_tolerance = 0.35;  // rad: the geometric candidates' normal point-pair angles must match
+                                        // the input's within this (20 deg, as the parts' search; not in it)
   // §5 Evaluation with free space
   double d_thresh = 0.02;      // m: Eq 5.3 free-space distance threshold (= res_free / 2)
   double lambda = 0.02;        // 1: Eq 5.4 weight of the free-space error
@@ -67,6 +72,9 @@ struct RecognitionParams {
                                         // it cannot carry convergence over steps as the static filter does)
   double d_outlier_movable = 0.01;      // m: Eq 4.1 d_outlier of the movable method's wt_cont (Eq 5.5;
                                     // not in the thesis: at 0.20 m wt_cont ~ 0.999 and Eq 5.6 ranks alone)
+  double sigma_point_movable = 0.003;  // m: the motion estimate's point-to-plane residual std dev against
+                                       // its N(max_motion / 3) motion prior (0: the thesis's point-to-
+                                       // point ICP; not in the thesis; motion_icp.hpp)
 };
 
 // One row of the descriptor table.
