@@ -10,6 +10,7 @@
 #include "core/common/rng.hpp"
 #include "core/recognition/arun.hpp"
 #include "core/recognition/batch_ransac.hpp"
+#include "core/recognition/geometric_triples.hpp"
 #include "core/recognition/hypothesis_ops.hpp"
 #include "core/recognition/hypothesis_state.hpp"
 #include "core/recognition/triplet_sampling.hpp"
@@ -21,28 +22,7 @@ namespace rec = recognition;
 
 constexpr int kRegistrationAttempts = 32;  // first candidates tried per registration (as Batch RANSAC)
 
-double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::clamp(a.dot(b), -1.0, 1.0));
-}
-
-bool angles_match(const std::array<double, 3>& a, const std::array<double, 3>& b, double tol) {
-  return std::abs(a[0] - b[0]) <= tol && std::abs(a[1] - b[1]) <= tol && std::abs(a[2] - b[2]) <= tol;
-}
-
-// One candidate point of a part that passed the pair tests.
-struct Candidate {
-  int part = -1, point = -1;
-};
-
 }  // namespace
-
-std::array<double, 3> pair_angles(const geometry::Vec3& p_a, const Eigen::Vector3d& n_a,
-                                  const geometry::Vec3& p_b, const Eigen::Vector3d& n_b) {
-  const Eigen::Vector3d d = p_b - p_a;
-  const double len = d.norm();
-  const Eigen::Vector3d u = len > 0.0 ? Eigen::Vector3d(d / len) : Eigen::Vector3d::UnitX();
-  return {angle(n_a, n_b), angle(n_a, u), angle(n_b, u)};
-}
 
 std::vector<rec::Hypothesis> part_ransac(const PartRansacInput& input, const database::Database& parts,
                                          const rec::RecognitionParams& params, const PartSearchParams& search,
@@ -64,15 +44,8 @@ std::vector<rec::Hypothesis> part_ransac(const PartRansacInput& input, const dat
       eligible.push_back(static_cast<int>(i));
 
   // Every sparse point of every part (with a normal) is a first candidate.
-  std::vector<Candidate> firsts;
-  for (std::size_t o = 0; o < parts.objects.size(); ++o) {
-    const auto& m = parts.objects[o].model;
-    if (m.coarse_normals.size() != m.coarse_points.size()) continue;
-    for (std::size_t j = 0; j < m.coarse_points.size(); ++j)
-      if (m.coarse_normals[j].squaredNorm() > 0.5)
-        firsts.push_back({static_cast<int>(o), static_cast<int>(j)});
-  }
-  if (firsts.empty()) return finish();
+  const rec::GeometricIndex geometric_index(parts);
+  if (geometric_index.firsts().empty()) return finish();
 
   // Step 1: triplets, one seeded stream each (as Batch RANSAC).
   std::vector<rec::Triplet> triplets;
@@ -102,47 +75,23 @@ std::vector<rec::Hypothesis> part_ransac(const PartRansacInput& input, const dat
     const rec::Triplet& t = triplets[static_cast<std::size_t>(index)];
     const std::array<geometry::Vec3, 3> p{cloud[t[0]], cloud[t[1]], cloud[t[2]]};
     const std::array<Eigen::Vector3d, 3> n{input.normals[t[0]], input.normals[t[1]], input.normals[t[2]]};
-    const double d01 = (p[0] - p[1]).norm(), d02 = (p[0] - p[2]).norm(), d12 = (p[1] - p[2]).norm();
-    const auto a01 = pair_angles(p[0], n[0], p[1], n[1]), a02 = pair_angles(p[0], n[0], p[2], n[2]),
-               a12 = pair_angles(p[1], n[1], p[2], n[2]);
+    rec::GeometricTripleSampler sampler(geometric_index, parts, p, n, tol, ntol);
     Rng rng(derive_seed(seed, rec::kRegistrationPurpose, static_cast<std::uint64_t>(index)));
-    std::uniform_int_distribution<std::size_t> pick_first(0, firsts.size() - 1);
-    std::vector<int> second, third;
     std::priority_queue<double, std::vector<double>, std::greater<>> best;  // the `keep` best log weights
     auto& out = per_triplet[static_cast<std::size_t>(index)];
     out.reserve(static_cast<std::size_t>(R));
     for (int s = 0; s < R; ++s) {
       std::optional<rec::RigidFit> fit;
       int part = -1;
-      for (int attempt = 0; attempt < kRegistrationAttempts && !fit; ++attempt) {
-        const Candidate c = firsts[pick_first(rng)];
-        part = c.part;
+      int attempts_left = kRegistrationAttempts;
+      while (!fit) {
+        const std::optional<rec::CandidateTriple> c = sampler.sample(rng, attempts_left);
+        if (!c) break;
+        part = c->object;
         const auto& m = parts.objects[static_cast<std::size_t>(part)].model;
-        const geometry::Vec3& q0 = m.coarse_points[static_cast<std::size_t>(c.point)];
-        const Eigen::Vector3d& m0 = m.coarse_normals[static_cast<std::size_t>(c.point)];
-        // Step 3 with the pair test: distance (§4) and the point-pair angles of the normals.
-        second.clear();
-        for (std::size_t j = 0; j < m.coarse_points.size(); ++j) {
-          const double d = (m.coarse_points[j] - q0).norm();
-          if (std::abs(d - d01) > tol) continue;
-          if (angles_match(pair_angles(q0, m0, m.coarse_points[j], m.coarse_normals[j]), a01, ntol))
-            second.push_back(static_cast<int>(j));
-        }
-        if (second.empty()) continue;
-        const int j1 = second[std::uniform_int_distribution<std::size_t>(0, second.size() - 1)(rng)];
-        const geometry::Vec3& q1 = m.coarse_points[static_cast<std::size_t>(j1)];
-        const Eigen::Vector3d& m1 = m.coarse_normals[static_cast<std::size_t>(j1)];
-        third.clear();
-        for (std::size_t j = 0; j < m.coarse_points.size(); ++j) {
-          const geometry::Vec3& q = m.coarse_points[j];
-          if (std::abs((q - q0).norm() - d02) > tol || std::abs((q - q1).norm() - d12) > tol) continue;
-          if (angles_match(pair_angles(q0, m0, q, m.coarse_normals[j]), a02, ntol) &&
-              angles_match(pair_angles(q1, m1, q, m.coarse_normals[j]), a12, ntol))
-            third.push_back(static_cast<int>(j));
-        }
-        if (third.empty()) continue;
-        const int j2 = third[std::uniform_int_distribution<std::size_t>(0, third.size() - 1)(rng)];
-        const std::array<geometry::Vec3, 3> q{q0, q1, m.coarse_points[static_cast<std::size_t>(j2)]};
+        const std::array<geometry::Vec3, 3> q{m.coarse_points[static_cast<std::size_t>(c->points[0])],
+                                              m.coarse_points[static_cast<std::size_t>(c->points[1])],
+                                              m.coarse_points[static_cast<std::size_t>(c->points[2])]};
         rec::RigidFit f = rec::fit_rigid_transform(q, p);  // part -> world (Arun)
         if (f.ok()) fit = f;
       }

@@ -9,8 +9,8 @@
 // triplet's pairwise distances (§4 step 3, triplet_dist_tol) and also its normals' point-pair angles
 // within normal_tolerance: angle(n_a, n_b), angle(n_a, d_ab), angle(n_b, d_ab) of every pair, with
 // the input's normals the pads' normals (StepMaps::cumulative_normals) and the parts' their object's
-// coarse normals. Steps 1 (triplets), 4 (Eq 4.1 / 5.1) and 5 (N * R hypotheses, best first) are
-// Batch RANSAC's.
+// coarse normals (recognition::GeometricTripleSampler, core/recognition/geometric_triples.hpp). Steps 1
+// (triplets), 4 (Eq 4.1 / 5.1) and 5 (N * R hypotheses, best first) are Batch RANSAC's.
 //
 // Determinism: triplet i draws from derive_seed(seed, kTripletPurpose, i) and its registrations from
 // derive_seed(seed, kRegistrationPurpose, i); triplets run on recognition::detail::kThreads threads,
@@ -23,6 +23,7 @@
 
 #include "core/database/database.hpp"
 #include "core/parts/part_params.hpp"
+#include "core/recognition/geometric_triples.hpp"
 #include "core/recognition/hypothesis.hpp"
 #include "core/recognition/recognition_params.hpp"
 
@@ -48,9 +49,7 @@ struct PartRansacStats {
     const recognition::RecognitionParams& params, const PartSearchParams& search, std::uint64_t seed,
     const std::atomic<bool>* cancel = nullptr, PartRansacStats* stats = nullptr);
 
-// The three point-pair angles of (p_a, n_a) -> (p_b, n_b): angle(n_a, n_b), angle(n_a, u), angle(n_b, u)
-// with u = (p_b - p_a) / |p_b - p_a| (rad, in [0, pi]).
-[[nodiscard]] std::array<double, 3> pair_angles(const geometry::Vec3& p_a, const Eigen::Vector3d& n_a,
-                                                const geometry::Vec3& p_b, const Eigen::Vector3d& n_b);
+// The point-pair angles of the pair test (shared with Batch RANSAC's geometric registrations).
+using recognition::pair_angles;
 
 }  // namespace haptoscope::parts
