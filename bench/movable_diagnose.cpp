@@ -13,7 +13,9 @@
 //   ransac  Batch RANSAC on PC_new alone (all N*R registrations kept): registrations of the true
 //           object, and of the true object within 1 cm ADD-S / §11 of the true pose.
 //
-//   bench_movable_diagnose --db DB [--part facts,oracle,run,ransac] [--set name=value]... SESSION...
+//   bench_movable_diagnose --db DB [--part facts,oracle,run,ransac] [--set name=value]...
+//       [--motion icp|map] [--sigma-point M] [--iterations N] [--icp-factor F] SESSION...
+// (--motion, --sigma-point, --iterations, --icp-factor: the oracle's motion estimate only.)
 
 #include <algorithm>
 #include <cmath>
@@ -36,6 +38,7 @@
 #include "core/recognition/evaluation.hpp"
 #include "core/recognition/hypothesis_ops.hpp"
 #include "core/recognition/icp.hpp"
+#include "core/recognition/motion_icp.hpp"
 #include "core/recognition/recognition_params.hpp"
 #include "core/recognition/recognizer.hpp"
 
@@ -51,7 +54,10 @@ struct Args {
   std::string db;
   std::set<std::string> parts{"facts", "oracle", "run", "ransac"};
   recognition::RecognitionParams params;
-  double icp_factor = 3.0;  // oracle: the ICP limit in multiples of the maximum motion
+  double icp_factor = 3.0;     // oracle: the ICP limit in multiples of the maximum motion
+  std::string motion = "icp";  // oracle: "icp" (point-to-point, the thesis) or "map" (motion_icp.hpp)
+  double sigma_point = 0.003;  // oracle, --motion map: MotionIcpParams::sigma_point
+  int iterations = 20;         // oracle: ICP iterations
   std::vector<std::string> sessions;
 };
 
@@ -67,6 +73,12 @@ Args parse(int argc, char** argv) {
       for (std::string p; std::getline(ss, p, ',');) a.parts.insert(p);
     } else if (s == "--set" && i + 1 < argc) {
       if (Status st = recognition::set_param(a.params, argv[++i]); !st) bench::die(kTool, st.error().message);
+    } else if (s == "--motion" && i + 1 < argc) {
+      a.motion = argv[++i];
+    } else if (s == "--sigma-point" && i + 1 < argc) {
+      a.sigma_point = std::stod(argv[++i]);
+    } else if (s == "--iterations" && i + 1 < argc) {
+      a.iterations = std::stoi(argv[++i]);
     } else if (s == "--icp-factor" && i + 1 < argc) {
       a.icp_factor = std::stod(argv[++i]);
     } else if (s.rfind("--", 0) == 0) {
@@ -150,10 +162,20 @@ void facts(const Session& s, const database::Database& db, const mapping::Mappin
 }
 
 void oracle(const Session& s, const database::Database& db, const recognition::RecognitionParams& params,
-            double icp_factor) {
+            const Args& args) {
   const auto& gt = s.ts.session.ground_truth.T_world_object;
   const database::DatabaseObject& o = db.objects[static_cast<std::size_t>(s.ts.object)];
-  const recognition::IcpParams icp = movable_icp(params, icp_factor);
+  recognition::IcpParams icp = movable_icp(params, args.icp_factor);
+  icp.max_iterations = args.iterations;
+  recognition::MotionIcpParams mip;
+  mip.max_iterations = args.iterations;
+  mip.max_correspondence_distance = icp.max_correspondence_distance;
+  mip.max_translation = icp.max_translation;
+  mip.max_rotation = icp.max_rotation;
+  mip.convergence = icp.convergence;
+  mip.sigma_t = params.max_motion / 3.0;
+  mip.sigma_r = params.max_motion_rotation / 3.0;
+  mip.sigma_point = args.sigma_point;
   const recognition::EvaluationParams ev = recognition::evaluation_params(params);
   struct Track {
     geometry::Pose T;
@@ -171,7 +193,10 @@ void oracle(const Session& s, const database::Database& db, const recognition::R
       still = icp_track;
       continue;
     }
-    const recognition::IcpResult r = recognition::field_ops().refine(db, s.ts.object, pc, icp_track.T, icp);
+    const recognition::IcpResult r =
+        args.motion == "map"
+            ? recognition::align_motion_icp(pc, o.fine_tree, o.model.fine_normals, icp_track.T, mip)
+            : recognition::field_ops().refine(db, s.ts.object, pc, icp_track.T, icp);
     const geometry::Pose dT = r.correction;
     // The true motion since the hypothesis' last update, in the world frame (T <- M T).
     const geometry::Pose M = gt[k] * gt[static_cast<std::size_t>(icp_track.last)].inverse();
@@ -331,7 +356,7 @@ int main(int argc, char** argv) {
     std::printf("%s (%s, %zu steps, seed %llu)\n", path.c_str(), s.ts.name().c_str(),
                 s.ts.session.steps.size(), static_cast<unsigned long long>(s.ts.session.metadata.seed));
     if (args.parts.count("facts")) facts(s, *db, mp);
-    if (args.parts.count("oracle")) oracle(s, *db, args.params, args.icp_factor);
+    if (args.parts.count("oracle")) oracle(s, *db, args.params, args);
     if (args.parts.count("run")) run(s, *db, args.params);
     if (args.parts.count("ransac")) ransac(s, *db, args.params, mp);
     std::fflush(stdout);

@@ -24,6 +24,16 @@
 // the oldest, 2 of 12 correct; docs/accuracy.md "Session 5: movable"). At 1 cm the same maps give
 // 0.96 and 0.53, comparable with the penalties, as Eq 5.5 needs. The same d_outlier weighs the
 // Batch RANSAC registrations of PC_new (§5.5: Eq 5.5 with penalty_icp = 1 in the match evaluation).
+// **Decision** (the motion estimate; project choice, not in the thesis): §5.5.2's ICP of PC_new onto the
+// object is a maximum-a-posteriori ICP (motion_icp.hpp): point-to-plane against the object's fine
+// normals plus the motion model N(0, max_motion / 3) per axis, N(0, max_motion_rotation / 3) per
+// rotation axis as a prior, sigma_point_movable (3 mm: sensel noise, the 2 mm EEF error per axis, the
+// 2 mm fine leaf) the residual's std dev. One step's patches leave directions free (faces, symmetry
+// axes); point-to-point pairs drag the pose along them. Measured with bench_movable_diagnose's oracle
+// (a hypothesis started at the truth and tracked; 12 + 12 movable sessions, 88 + 97 steps): §11 pose
+// error 15.8 -> 8.6 mm and 13.9 -> 10.0 mm, steps within 1 cm 40 -> 72 % and 43 -> 69 %, motion error
+// 11.7 mm / 14.3 deg -> 8.5 mm / 7.6 deg (docs/accuracy.md "Session 6: movable").
+// sigma_point_movable = 0 keeps the thesis's point-to-point ICP (through ops_).
 // Near-identical evolved hypotheses keep only the oldest, as in bricpsf (hypothesis_state.hpp).
 // A step with no more than min_valid_points new points, or StepInput::valid false, keeps the state
 // (the object is taken as not moved); its history records the step unchanged.
@@ -35,6 +45,7 @@
 
 #include "core/geometry/voxel_grid.hpp"
 #include "core/recognition/hypothesis_state.hpp"
+#include "core/recognition/motion_icp.hpp"
 
 namespace haptoscope::recognition::detail {
 namespace {
@@ -52,6 +63,22 @@ IcpParams movable_icp(const RecognitionParams& p) {
   return icp;
 }
 
+// The MAP motion estimate's parameters: the same limits, pairs, iterations and stopping rule as the
+// ICP above; the prior is the motion model the maximum motion stands for (max_motion = 3 sigma_t,
+// max_motion_rotation = 3 sigma_r).
+MotionIcpParams motion_icp_params(const RecognitionParams& p, const IcpParams& icp) {
+  MotionIcpParams m;
+  m.max_iterations = icp.max_iterations;
+  m.max_correspondence_distance = icp.max_correspondence_distance;
+  m.max_translation = icp.max_translation;
+  m.max_rotation = icp.max_rotation;
+  m.convergence = icp.convergence;
+  m.sigma_t = p.max_motion / 3.0;
+  m.sigma_r = p.max_motion_rotation / 3.0;
+  m.sigma_point = p.sigma_point_movable;
+  return m;
+}
+
 class BricpsfMovable final : public Recognizer {
  public:
   BricpsfMovable(const database::Database& db, const RecognitionParams& params, std::uint64_t seed,
@@ -62,6 +89,7 @@ class BricpsfMovable final : public Recognizer {
     ransac_params_.d_outlier = params.d_outlier_movable;  // Eq 5.5's wt_cont scale (Decision above)
     eval_ = evaluation_params(ransac_params_);
     icp_ = movable_icp(params);
+    motion_icp_ = motion_icp_params(params, icp_);
   }
 
   StepOutput step(const StepInput& input, const std::atomic<bool>* cancel) override {
@@ -86,7 +114,7 @@ class BricpsfMovable final : public Recognizer {
       TrackedHypothesis& th = evolved[k];
       Hypothesis& h = th.hypothesis;
       const auto ta = Clock::now();
-      const IcpResult r = ops_.refine(db_, h.object, pc_new, h.T_world_object, icp_);
+      const IcpResult r = estimate_motion(h, pc_new);
       pen_icp[k] = icp_penalty(h.T_world_object, r.T_world_object, params_.max_motion,
                                params_.max_motion_rotation, params_.penalty_icp);
       h.T_world_object = r.T_world_object;  // T_k <- dT T_k
@@ -162,6 +190,14 @@ class BricpsfMovable final : public Recognizer {
   Method method() const override { return Method::bricpsf_movable; }
 
  private:
+  // The motion estimate of one hypothesis (see the Decision above): the MAP ICP of motion_icp.hpp, or
+  // with sigma_point_movable = 0 the thesis's point-to-point ICP through ops_ (icp.hpp).
+  [[nodiscard]] IcpResult estimate_motion(const Hypothesis& h, const geometry::Cloud& pc_new) const {
+    if (params_.sigma_point_movable <= 0.0) return ops_.refine(db_, h.object, pc_new, h.T_world_object, icp_);
+    const database::DatabaseObject& o = db_.objects[static_cast<std::size_t>(h.object)];
+    return align_motion_icp(pc_new, o.fine_tree, o.model.fine_normals, h.T_world_object, motion_icp_);
+  }
+
   // Eq 5.6's pts (see the Decision above): contributed_ holds (step, total |PC_new| up to and
   // including that valid step), in step order.
   [[nodiscard]] long long contributed_total() const {
@@ -181,6 +217,7 @@ class BricpsfMovable final : public Recognizer {
   RecognitionParams ransac_params_;  // free space off, N = num_triplets_movable
   EvaluationParams eval_;
   IcpParams icp_;
+  MotionIcpParams motion_icp_;
   std::uint64_t base_;
   const HypothesisOps& ops_;
   IdCounter ids_;
