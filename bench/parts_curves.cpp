@@ -22,8 +22,10 @@
 #include "core/engine/engine.hpp"
 #include "core/engine/metrics.hpp"
 #include "core/mapping/session_mapper.hpp"
+#include "core/mapping/step_contacts.hpp"
 #include "core/parts/parts_recognizer.hpp"
 #include "core/parts/region_truth.hpp"
+#include "core/parts/sensel_free_space.hpp"
 #include "core/recognition/evaluation.hpp"
 #include "core/sensor/tactile_edges.hpp"
 #include "core/session/session_store.hpp"
@@ -43,7 +45,8 @@ struct StepCurve {
 int main(int argc, char** argv) {
   std::string db_path;
   std::uint64_t seed = 0;
-  bool has_seed = false, rows = false, region_rows = false;
+  bool has_seed = false, rows = false, region_rows = false, sensel_free = false, free_only = false;
+  parts::SenselFreeParams sensel_params;
   std::vector<std::string> sessions, sets;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -58,6 +61,13 @@ int main(int argc, char** argv) {
       rows = true;
     } else if (a == "--regions") {
       region_rows = true;
+    } else if (a == "--free-only") {
+      free_only = sensel_free = true;
+    } else if (a == "--sensel" && i + 1 < argc) {
+      std::sscanf(argv[++i], "%lf,%lf,%lf,%lf", &sensel_params.spacing, &sensel_params.leaf,
+                  &sensel_params.contact_clearance, &sensel_params.own_clearance);
+    } else if (a == "--sensel-free") {
+      sensel_free = true;
     } else {
       sessions.push_back(a);
     }
@@ -107,8 +117,14 @@ int main(int argc, char** argv) {
     sensor::SensorModelParams model;
     model.contact_threshold = detection.contact_threshold;
     parts::PartsRecognizer recognizer(*part_db, params, has_seed ? seed : session->metadata.seed);
+    parts::SenselFreeSpace sensel_space(sensel_params);
     for (const session::Step& step : session->steps) {
       const mapping::StepMaps maps = mapper.add(step);
+      sensel_space.add(step.free_space,
+                       mapping::step_contact_points(step, session->sensors, engine::mapping_params_for(rp)));
+      const geometry::Cloud sensel_cloud =
+          sensel_free ? sensel_space.cloud(maps.cumulative_cloud) : geometry::Cloud{};
+      const geometry::Cloud& part_free = sensel_free ? sensel_cloud : maps.free_space_cloud;
       if (step.valid)
         for (const sensor::TactileImage& image : step.images) {
           const session::SensorLayout* layout = nullptr;
@@ -119,11 +135,28 @@ int main(int argc, char** argv) {
               sensor::edges_to_world(sensor::detect_edges(image, *layout, detection), image, *layout, model),
               step.index);
         }
+      if (free_only) {
+        const auto k =
+            std::min(static_cast<std::size_t>(step.index), session->ground_truth.T_world_object.size() - 1);
+        const auto& obj = db->objects[static_cast<std::size_t>(true_object)].model;
+        const recognition::Evaluation ev =
+            recognition::evaluate(session->ground_truth.T_world_object[k], maps.cumulative_cloud, part_free,
+                                  obj.distance_field, recognition::evaluation_params(rp));
+        int within = 0;
+        const geometry::Pose T_ow = session->ground_truth.T_world_object[k].inverse(Eigen::Isometry);
+        for (const auto& q : part_free)
+          if (obj.distance_field.distance(T_ow * q) <= rp.d_thresh) ++within;
+        std::printf(
+            "free %3zu %-18s %3d  samples %6zu  within_dthresh %5d  free_err %8.2f  contact_err %.4f\n", run,
+            session->ground_truth.object.c_str(), step.index, part_free.size(), within, ev.free_error_sum,
+            ev.mean_contact_error);
+        continue;
+      }
       parts::PartsStepInput in;
       in.step = step.index;
       in.edges = &edges;
       in.cumulative_cloud = &maps.cumulative_cloud;
-      in.free_cloud = rp.use_free_space ? &maps.free_space_cloud : nullptr;
+      in.free_cloud = rp.use_free_space ? &part_free : nullptr;
       in.cumulative_normals = &maps.cumulative_normals;
       const parts::PartsStepOutput out = recognizer.step(in, nullptr);
       const auto k =
@@ -162,7 +195,7 @@ int main(int argc, char** argv) {
           const geometry::Pose T_true_part =
               T_true * part_db->info[static_cast<std::size_t>(t.part)].T_object_part;
           const geometry::Cloud no_free;
-          const geometry::Cloud& free = rp.use_free_space ? maps.free_space_cloud : no_free;
+          const geometry::Cloud& free = rp.use_free_space ? part_free : no_free;
           lw_true = recognition::evaluate(
                         T_true_part, cloud, free,
                         part_db->parts.objects[static_cast<std::size_t>(t.part)].model.distance_field,

@@ -34,6 +34,16 @@ Status set_parts_param(PartsParams& params, const std::string& assignment) {
     }
     return ok_status();
   }
+  if (name == "part_distinct_first") {
+    if (value == "1" || value == "true") {
+      params.fitting.distinct_parts_first = true;
+    } else if (value == "0" || value == "false") {
+      params.fitting.distinct_parts_first = false;
+    } else {
+      return make_error("", "parameter '" + name + "'", "expected 0, 1, true or false, got '" + value + "'");
+    }
+    return ok_status();
+  }
   if (name == "part_normal_tolerance") {
     double v = 0.0;
     try {

@@ -56,6 +56,12 @@ struct FittingParams {
   double thresh_translation = 0.02;  // m: CheckPartPlacement, per translational dof (part frame)
   double thresh_rotation = 0.25;     // rad: CheckPartPlacement, per rotational dof (XYZ angles)
   int max_hypotheses = 100;          // object hypotheses reported (best first, near-duplicates dropped)
+  // A region's part matches (its filter's state, at most t) list the best hypothesis of each part
+  // first, in weight order, then the other hypotheses in weight order (parts_recognizer.hpp). Not in
+  // the thesis (docs/parts.md "Distinct parts"): the state holds the same part at several nearby poses,
+  // which filled the top 5 with one part. Off by default: the list is then no longer ordered by weight
+  // past the distinct block, which `run --json` readers and the stored results assume (best first).
+  bool distinct_parts_first = false;
 };
 
 // How the region filters search for registrations (part_ransac.hpp; not in the thesis, docs/parts.md).

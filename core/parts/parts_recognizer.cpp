@@ -18,6 +18,27 @@ double ms_since(Clock::time_point t0) {
 
 }  // namespace
 
+std::vector<recognition::Hypothesis> ordered_matches(const std::vector<recognition::TrackedHypothesis>& state,
+                                                     int t, bool distinct_parts_first) {
+  std::vector<recognition::Hypothesis> out;
+  if (t <= 0) return out;
+  const auto limit = static_cast<std::size_t>(t);
+  std::vector<char> taken(state.size(), 0);
+  if (distinct_parts_first) {
+    std::vector<int> seen;  // parts listed so far
+    for (std::size_t i = 0; i < state.size() && out.size() < limit; ++i) {
+      const int part = state[i].hypothesis.object;
+      if (std::find(seen.begin(), seen.end(), part) != seen.end()) continue;
+      seen.push_back(part);
+      out.push_back(state[i].hypothesis);
+      taken[i] = 1;
+    }
+  }
+  for (std::size_t i = 0; i < state.size() && out.size() < limit; ++i)
+    if (taken[i] == 0) out.push_back(state[i].hypothesis);
+  return out;
+}
+
 PartsRecognizer::PartsRecognizer(const PartDatabase& parts, const PartsParams& params, std::uint64_t seed)
     : parts_(parts), params_(params), seed_(seed), tracker_(params.regions) {}
 
@@ -71,11 +92,9 @@ PartsStepOutput PartsRecognizer::step(const PartsStepInput& input, const std::at
         it->second.evolve(in, cancel);
         rep.evolved = true;
       }  // Unchanged: not evolved
-      const auto& state = it->second.state();
-      for (std::size_t i = 0; i < state.size() && static_cast<int>(i) < t; ++i) {
-        const auto& h = state[i].hypothesis;
+      for (const recognition::Hypothesis& h :
+           ordered_matches(it->second.state(), t, params_.fitting.distinct_parts_first))
         rep.matches.push_back({h.object, h.T_world_object, h.weight(), h.evaluation.log_weight});
-      }
       if (!rep.matches.empty()) {
         const PartMatch& top = rep.matches.front();
         rep.exit = exit_decision(parts_.parts.objects[static_cast<std::size_t>(top.part)].model.fine_points,

@@ -55,6 +55,11 @@ struct PartsStepOutput {
   PartsTimes times;
 };
 
+// A region's part matches from its filter's state (best first): at most t; with distinct_parts_first
+// the best hypothesis of each part first (in state order), then the remaining ones in state order.
+[[nodiscard]] std::vector<recognition::Hypothesis> ordered_matches(
+    const std::vector<recognition::TrackedHypothesis>& state, int t, bool distinct_parts_first);
+
 class PartsRecognizer {
  public:
   // `parts` must outlive the recogniser.

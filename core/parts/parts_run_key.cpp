@@ -51,7 +51,8 @@ std::string parts_params_json(const PartsParams& p) {
                   {"add_region_tries", p.fitting.add_region_tries},
                   {"thresh_translation", p.fitting.thresh_translation},
                   {"thresh_rotation", p.fitting.thresh_rotation},
-                  {"max_hypotheses", p.fitting.max_hypotheses}};
+                  {"max_hypotheses", p.fitting.max_hypotheses},
+                  {"distinct_parts_first", p.fitting.distinct_parts_first}};
   j["search"] = {{"feature_pruning", p.search.feature_pruning},
                  {"normal_tolerance", p.search.normal_tolerance}};
   j["filter"] = nlohmann::ordered_json::parse(recognition::params_to_json(p.filter));
