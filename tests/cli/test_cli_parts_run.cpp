@@ -195,6 +195,57 @@ TEST_F(CliPartsRunTest, RunMethodPartsJsonHasRunsSchemaPlusRegionMatches) {
   EXPECT_GT(hypotheses, 0) << "part fitting proposes objects";
 }
 
+// The JSON with every time field ("time_ms", "times_ms") removed: what a stored run must reproduce.
+nlohmann::json without_times(nlohmann::json j) {
+  for (auto& s : j["steps"]) {
+    s.erase("time_ms");
+    s.erase("times_ms");
+  }
+  return j;
+}
+
+// issue 4 §2 for parts: the first run stores its results in the session, a second identical command
+// reads them back (same output apart from the time fields, nothing recomputed), a --set change is
+// another key and is computed.
+TEST_F(CliPartsRunTest, RunMethodPartsStoresItsResultsAndAReRunReadsThem) {
+  const std::string copy = (dir_ / "stored.hsession").string();
+  fs::copy_file(session(), copy, fs::copy_options::overwrite_existing);
+  // The copy holds the runs the other tests stored; this parameter set is this test's own.
+  const std::string cmd =
+      "run " + copy + " --db " + db() + " --method parts" + std::string(kLight) + " --set d_thresh=0.0051";
+  const CommandRun first = run(cmd + " --json");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.err.find("results: stored in " + copy + " (parts, params hash "), std::string::npos)
+      << first.err;
+  const CommandRun second = run(cmd + " --json");
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_NE(second.err.find("results: cached in " + copy), std::string::npos) << second.err;
+  EXPECT_NE(second.err.find("nothing recomputed"), std::string::npos) << second.err;
+  const nlohmann::json a = nlohmann::json::parse(first.output), b = nlohmann::json::parse(second.output);
+  EXPECT_EQ(without_times(a).dump(), without_times(b).dump()) << "the stored run reads back as computed";
+  std::size_t matches = 0, hypotheses = 0;
+  for (const auto& s : b["steps"]) {
+    hypotheses += s["hypotheses"].size();
+    for (const auto& r : s["regions"]) matches += r["matches"].size();
+  }
+  EXPECT_GT(matches, 0u) << "the comparison covers part matches";
+  EXPECT_GT(hypotheses, 0u) << "and part-fitting hypotheses";
+  // The stored step times are printed as measured: equal between the two runs, too.
+  EXPECT_EQ(a["steps"][3]["time_ms"], b["steps"][3]["time_ms"]);
+
+  // Text: the same table, ending with the cached note.
+  const CommandRun text = run(cmd + " --top 2");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.output.find("results: cached in " + copy), std::string::npos) << text.output;
+
+  // --set of a parts parameter: another key, computed and stored; the first key stays stored.
+  const CommandRun changed = run(cmd + " --json --set part_normal_tolerance=0.3");
+  ASSERT_EQ(changed.exit_code, 0) << changed.err;
+  EXPECT_NE(changed.err.find("results: stored in"), std::string::npos) << changed.err;
+  const CommandRun back = run(cmd + " --json");
+  EXPECT_NE(back.err.find("results: cached in"), std::string::npos) << back.err;
+}
+
 TEST_F(CliPartsRunTest, MethodPartsIsRefusedWhereItDoesNotRun) {
   const CommandRun r = run("eval --db " + db() + " --method parts " + session());
   EXPECT_NE(r.exit_code, 0);
