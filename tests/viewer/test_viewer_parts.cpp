@@ -11,6 +11,7 @@
 //  - Timeline: one marker per request recorded in the session's actions.
 
 #include <algorithm>
+#include <fstream>
 #include <map>
 #include <opencv2/imgproc.hpp>
 
@@ -65,9 +66,16 @@ fs::path scratch() {
 // The step's regions as `run --method parts --json` reports them with the renderer's parameters.
 nlohmann::json run_step(int step) {
   const fs::path out = scratch() / "run.json";
-  auto r = run_command(std::string(HAPTOSCOPE_EXE) + " run " + parts_args() + " --json " + kLightParams +
-                       " > " + out.string());
-  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const fs::path err =
+      scratch() / "run.stderr";  // with --json the "results: stored/cached" line is on stderr
+  // In a subshell: run_command appends 2>&1, which must not send stderr into the JSON file.
+  std::string cmd = "(";
+  cmd += HAPTOSCOPE_EXE;
+  cmd +=
+      " run " + parts_args() + " --json " + kLightParams + " > " + out.string() + " 2> " + err.string() + ")";
+  auto r = run_command(cmd);
+  std::ifstream err_file(err);
+  EXPECT_EQ(r.exit_code, 0) << err_file.rdbuf();
   const nlohmann::json j = read_json(out);
   return j["steps"][static_cast<std::size_t>(step)];
 }
