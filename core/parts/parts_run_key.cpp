@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "core/common/stable_hash.hpp"
 #include "core/database/part_store.hpp"
 
 namespace haptoscope::parts {
@@ -18,21 +19,6 @@ static_assert(sizeof(FittingParams) == 6 * sizeof(int) + 2 * sizeof(double),
               "FittingParams changed: update parts_params_json");
 static_assert(sizeof(PartSearchParams) == 2 * sizeof(double),
               "PartSearchParams changed: update parts_params_json");
-
-std::string hex64(std::uint64_t h) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
-std::uint64_t fnv1a64(const std::string& s) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
 
 }  // namespace
 

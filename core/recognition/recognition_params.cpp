@@ -11,6 +11,8 @@
 #include <sstream>
 #include <vector>
 
+#include "core/common/stable_hash.hpp"
+
 namespace haptoscope::recognition {
 namespace {
 
@@ -194,21 +196,6 @@ Status apply_json(P& p, const ParamDescriptor& d, const nlohmann::json& v) {
   if (!in_range(d, x)) return range_error(d, text);
   p.*std::get<double P::*>(d.member) = x;
   return ok_status();
-}
-
-std::uint64_t fnv1a64(const std::string& s) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
-std::string hex64(std::uint64_t x) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(x));
-  return buf;
 }
 
 }  // namespace
