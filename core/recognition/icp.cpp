@@ -81,6 +81,17 @@ IcpParams icp_params(const RecognitionParams& params) {
   return icp;
 }
 
+SourceSphere source_sphere(std::span<const geometry::Vec3> source_world) {
+  SourceSphere s;
+  if (source_world.empty()) return s;
+  for (const geometry::Vec3& p : source_world) s.centre += p;
+  s.centre /= static_cast<double>(source_world.size());
+  double radius_sq = 0.0;
+  for (const geometry::Vec3& p : source_world) radius_sq = std::max(radius_sq, (p - s.centre).squaredNorm());
+  s.radius = std::sqrt(radius_sq);
+  return s;
+}
+
 double max_point_motion(const geometry::Pose& W, const geometry::Vec3& centre, double radius) {
   const double theta = geometry::rotation_angle(W.linear());
   return (W * centre - centre).norm() + 2.0 * std::sin(0.5 * theta) * radius;
@@ -100,12 +111,7 @@ IcpResult align_icp(std::span<const geometry::Vec3> source_world, const geometry
   pairs.target.reserve(source_world.size());
   geometry::Pose T = T_world_object_initial;
   // The source cloud's centroid and radius (world frame) for the stopping rule.
-  geometry::Vec3 centre = geometry::Vec3::Zero();
-  for (const geometry::Vec3& p : source_world) centre += p;
-  centre /= static_cast<double>(source_world.size());
-  double radius_sq = 0.0;
-  for (const geometry::Vec3& p : source_world) radius_sq = std::max(radius_sq, (p - centre).squaredNorm());
-  const double radius = std::sqrt(radius_sq);
+  const auto [centre, radius] = source_sphere(source_world);
 
   std::vector<int> previous_hints;
   for (int it = 0; it < params.max_iterations; ++it) {

@@ -58,6 +58,14 @@ struct IcpResult {
 // with W = T_before T_after^-1 (a source point's object-frame motion, seen in the world frame).
 [[nodiscard]] double max_point_motion(const geometry::Pose& W, const geometry::Vec3& centre, double radius);
 
+// The source cloud's centroid and the radius about it that contains every point: the sphere
+// max_point_motion() bounds a pose change's point motion over (the ICP stopping rules).
+struct SourceSphere {
+  geometry::Vec3 centre = geometry::Vec3::Zero();
+  double radius = 0.0;
+};
+[[nodiscard]] SourceSphere source_sphere(std::span<const geometry::Vec3> source_world);
+
 // Per-iteration diagnostics of one align_icp call (bench/recognition_step.cpp --icp-stats).
 struct IcpIterationTrace {
   double step_translation = 0.0;  // m: translation of T_before^-1 T_after of the iteration

@@ -29,12 +29,7 @@ IcpResult align_motion_icp(std::span<const geometry::Vec3> source_world, const g
   geometry::Cloud s0;  // source points in the object frame at the initial pose
   s0.reserve(source_world.size());
   for (const geometry::Vec3& p : source_world) s0.push_back(T0_inv * p);
-  geometry::Vec3 centre = geometry::Vec3::Zero();
-  for (const geometry::Vec3& p : source_world) centre += p;
-  centre /= static_cast<double>(source_world.size());
-  double radius_sq = 0.0;
-  for (const geometry::Vec3& p : source_world) radius_sq = std::max(radius_sq, (p - centre).squaredNorm());
-  const double radius = std::sqrt(radius_sq);
+  const auto [centre, radius] = source_sphere(source_world);
 
   // Prior precision relative to one residual's: the MAP cost is
   //   sum_i w_i (n_i . (E s_i - q_i))^2 / sigma_point^2 + |omega_E|^2 / sigma_r^2 + |t_E|^2 / sigma_t^2,
