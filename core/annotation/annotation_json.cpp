@@ -396,6 +396,8 @@ Result<ParsedAnnotations> parse_annotations_json(const std::string& text, const 
     std::string what = e.what();
     if (auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);
     return Error{source + ":" + line_column(text, at) + ": not valid JSON (" + what + ")"};
+  } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
+    return Error{source + ": not valid JSON (" + std::string(e.what()) + ")"};
   }
   try {
     return parse_root(root);
