@@ -320,6 +320,16 @@ Error located(const std::string& text, const std::string& source, const std::str
   return Error{source + ":" + line_column(text, locate_json_path(text, path)) + ": " + path + ": " + what};
 }
 
+// nlohmann's errors without a byte position quote the offending token ("number overflow parsing
+// '1e999'"): its first occurrence in the text, or the start of the text when there is none.
+std::size_t quoted_token_offset(const std::string& text, const std::string& what) {
+  const std::size_t open = what.find('\'');
+  const std::size_t close = open == std::string::npos ? open : what.find('\'', open + 1);
+  if (close == std::string::npos || close == open + 1) return 0;
+  const std::size_t at = text.find(what.substr(open + 1, close - open - 1));
+  return at == std::string::npos ? 0 : at;
+}
+
 }  // namespace
 
 std::string line_column(const std::string& text, std::size_t offset) {
@@ -397,14 +407,17 @@ Result<ParsedAnnotations> parse_annotations_json(const std::string& text, const 
     if (auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);
     return Error{source + ":" + line_column(text, at) + ": not valid JSON (" + what + ")"};
   } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
-    return Error{source + ": not valid JSON (" + std::string(e.what()) + ")"};
+    const std::string what = e.what();
+    return Error{source + ":" + line_column(text, quoted_token_offset(text, what)) + ": not valid JSON (" +
+                 what + ")"};
   }
   try {
     return parse_root(root);
   } catch (const JsonProblem& p) {
     return located(text, source, p.path, p.what());
   } catch (const json::exception& e) {
-    return Error{source + ": " + e.what()};
+    const std::string what = e.what();
+    return Error{source + ":" + line_column(text, quoted_token_offset(text, what)) + ": " + what};
   }
 }
 

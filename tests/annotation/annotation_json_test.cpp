@@ -37,6 +37,18 @@ TEST(AnnotationJson, SyntaxErrorNamesLineAndColumn) {
   EXPECT_GE(std::stoi(e.substr(std::string("labels.json:3:").size())), 29) << e;
 }
 
+TEST(AnnotationJson, NumberTooLargeForADoubleNamesItsLineAndColumn) {
+  // nlohmann throws out_of_range.406 (no byte position) for this literal, not a parse_error.
+  const std::string text =
+      "{\n"
+      "  \"format\": \"haptoscope.annotations.v1\",\n"
+      "  \"notes\": [{\"step\": 1e999, \"text\": \"x\"}]\n"
+      "}\n";
+  const std::string e = import_error(text);
+  EXPECT_EQ(e.rfind("labels.json:3:22: not valid JSON (", 0), 0u) << e;
+  EXPECT_NE(e.find("1e999"), std::string::npos) << e;
+}
+
 TEST(AnnotationJson, SemanticErrorNamesThePathAndItsLine) {
   const std::string text =
       "{\n"
