@@ -13,10 +13,12 @@
 //
 //   bench_recognition_step [--steps N] [--baseline-steps K] [--object NAME] [--seed S]
 //                          [--objects M] [--ours-only] [--dump FILE] [--db DB] [--session FILE]
-//                          [--check-identical] [--icp-stats]
+//                          [--check-identical] [--icp-stats] [--set name=value]...
 //
 // --db / --session use an existing database / session file instead of the cached build / a new
 // recording (--steps then caps the steps run).
+// --set applies a recognition parameter (as `haptoscope run --set`) to both sides, e.g.
+// --set geometric_registrations=200.
 // --icp-stats runs ours once more with every ICP iteration traced and prints iterations, pose change
 // and point motion per iteration, correspondence distances, and what other stopping rules would save.
 // --dump writes our ranked hypotheses of every step (id, object, log weight and pose as exact hex
@@ -432,6 +434,7 @@ int main(int argc, char** argv) {
   bool ours_only = false;
   std::string dump_path, db_override, session_override;
   bool check_identical = false, icp_stats = false;
+  recognition::RecognitionParams params;  // the thesis' values, then the --set assignments
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string {
@@ -460,7 +463,9 @@ int main(int argc, char** argv) {
       db_override = value();
     else if (a == "--session")
       session_override = value();
-    else
+    else if (a == "--set") {
+      if (Status st = recognition::set_param(params, value()); !st) die("--set: " + st.error().message);
+    } else
       die("unknown argument " + a + " (see the header of bench/recognition_step.cpp)");
   }
   if (steps == 0) die("--steps: expected >= 1");
@@ -529,7 +534,6 @@ int main(int argc, char** argv) {
               session->metadata.strategy.c_str(), session->steps.size(), valid,
               static_cast<unsigned long long>(session->metadata.seed), steps);
 
-  const recognition::RecognitionParams params;  // the thesis' values
   std::printf(
       "parameters: np = %d, N = %d, R = %d, W = %d, free space %s, ICP at most %d iterations, stop at %.3g "
       "mm "
