@@ -2,6 +2,8 @@
 // definitions, the recognition rate, the pose error (mean, 95 % CI, 4 cm bound), the position and
 // orientation errors and the mean step time (issue 4 §3). --shard i/n runs a deterministic part of
 // the session list; --merge combines the shards' --json outputs into the unsharded report.
+// --method parts (issue 6): recognition by parts, stored and served like `run --method parts`, with
+// the part recognition rate per step besides the object's (core/eval/parts_eval.hpp, part_rate.hpp).
 
 #include <cmath>
 #include <cstdio>
@@ -11,10 +13,12 @@
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
+#include "app/parts_args.hpp"
 #include "app/recognition_args.hpp"
 #include "core/database/database.hpp"
 #include "core/eval/eval_report.hpp"
 #include "core/eval/eval_runner.hpp"
+#include "core/eval/parts_eval.hpp"
 #include "core/eval/shard.hpp"
 #include "core/recognition/recognition_params.hpp"
 
@@ -44,7 +48,8 @@ const std::vector<FlagSpec> kEvalFlags = [] {
 }();
 
 constexpr const char* kSynopsis =
-    "haptoscope eval --db DB SESSION... [--method batch-ransac|batch-ransac-icp|bricpsf|bricpsf-movable] "
+    "haptoscope eval --db DB SESSION... [--method "
+    "batch-ransac|batch-ransac-icp|bricpsf|bricpsf-movable|parts] "
     "[--params FILE.json] [--set name=value]... [--no-free-space] [--jobs N] [--json] [--csv FILE] "
     "[--shard i/n]\n"
     "       haptoscope eval --merge SHARD.json... [--json] [--csv FILE]";
@@ -54,6 +59,8 @@ struct EvalArgs {
   std::string db_path;
   std::optional<Method> method;
   recognition::RecognitionParams params;
+  bool parts = false;               // --method parts (parts_params, not params)
+  parts::PartsParams parts_params;  // the parts defaults, then --params / --set (app/parts_args.hpp)
   int jobs = 1;
   eval::Shard shard;
   bool json = false;
@@ -67,10 +74,18 @@ Result<EvalArgs> eval_args_from(const ParsedArgs& a) {
   auto db = a.get("db");
   if (!db) return Error{"eval: --db DB is required"};
   r.db_path = *db;
-  auto recognition = recognition_args_from(a);
-  if (!recognition) return recognition.error();
-  r.method = recognition->method;
-  r.params = recognition->params;
+  if (a.get("method") == std::optional<std::string>("parts")) {
+    auto p = parts_params_from(a);
+    if (!p) return p.error();
+    r.parts = true;
+    r.method = Method::parts;
+    r.parts_params = *p;
+  } else {
+    auto recognition = recognition_args_from(a);
+    if (!recognition) return recognition.error();
+    r.method = recognition->method;
+    r.params = recognition->params;
+  }
   if (auto j = a.get("jobs")) {
     auto v = parse_integer(*j, "jobs");
     if (!v) return v.error();
@@ -89,15 +104,21 @@ Result<EvalArgs> eval_args_from(const ParsedArgs& a) {
 
 void print_table(const eval::EvalReport& report) {
   const auto aggregates = eval::aggregate_runs(eval::records_of(report));
+  const bool parts = eval::has_part_metrics(report);
   std::printf("%zu runs, method %s, params hash %s\n", report.runs.size(), report.header.method.c_str(),
               report.header.params_hash.c_str());
   std::printf(
-      "step  runs  recognised  pose err (mm)  95%% CI (mm)  position (mm)  orientation (deg)  time (ms)\n");
+      "step  runs  recognised  pose err (mm)  95%% CI (mm)  position (mm)  orientation (deg)  time (ms)%s\n",
+      parts ? "  part top-5  part id  part ADD-S (mm)" : "");
   for (const eval::StepAggregate& a : aggregates) {
-    std::printf("%4d  %4d  %8.1f %%  %12.2f%s  %11.2f  %13.2f  %17.2f  %9.1f\n", a.step, a.runs,
+    std::printf("%4d  %4d  %8.1f %%  %12.2f%s  %11.2f  %13.2f  %17.2f  %9.1f", a.step, a.runs,
                 100.0 * a.recognition_rate, 1000.0 * a.pose_error_m, a.correct_runs == 0 ? "*" : " ",
                 1000.0 * a.pose_error_ci95_m, 1000.0 * a.position_error_m,
                 a.orientation_error_rad * 180.0 / std::numbers::pi, a.time_ms);
+    if (parts)
+      std::printf("  %8.1f %%  %5.1f %%  %14.2f%s", 100.0 * a.part_recognition_rate, 100.0 * a.part_id_rate,
+                  1000.0 * a.part_pose_error_m, a.part_correct_runs == 0 ? "*" : " ");
+    std::printf("\n");
   }
   bool none_correct = false;
   for (const eval::StepAggregate& a : aggregates) none_correct = none_correct || a.correct_runs == 0;
@@ -105,6 +126,12 @@ void print_table(const eval::EvalReport& report) {
     std::printf(
         "(* no run correct at this step: errors at their bounds 40 mm, 40 mm, 1 rad, METHOD.md §11)\n");
   std::printf("errors: mean over the runs whose top-1 is the true object; CI: Student t over those runs\n");
+  if (parts)
+    std::printf(
+        "part top-5: runs with a correct part (a part of the true object within %.0f mm ADD-S of its true "
+        "pose) among some region's top %d matches; part id: the same at any pose; part ADD-S: mean over "
+        "the part-correct runs (* none: the 40 mm bound)\n",
+        1000.0 * eval::kPartPoseTolerance, eval::kPartTopK);
 }
 
 int output(const eval::EvalReport& report, bool json, const std::optional<std::string>& csv) {
@@ -188,6 +215,31 @@ int run_eval(const std::vector<std::string>& args) {
     std::fprintf(stderr, "haptoscope: %s\n", method.error().message.c_str());
     return 2;
   }
+  std::shared_ptr<eval::PartsEvaluation> parts_eval;
+  eval::MethodHooks hooks;
+  recognition::RecognitionParams params = o.params;
+  std::string params_hash = recognition::params_hash(o.params);
+  std::string params_json = recognition::params_to_json(o.params);
+  if (o.parts) {
+    std::string movable;
+    for (const eval::CheckedSession& s : *summaries)
+      if (s.metadata.movable) movable += "\n  " + s.path;
+    if (!movable.empty()) {
+      std::fprintf(stderr, "haptoscope: --method parts is for static objects; movable sessions:%s\n",
+                   movable.c_str());
+      return 2;
+    }
+    auto opened = eval::PartsEvaluation::open(o.db_path, *db, o.parts_params);
+    if (!opened) {
+      std::fprintf(stderr, "haptoscope: %s\n", opened.error().message.c_str());
+      return 2;
+    }
+    parts_eval = *opened;
+    hooks = parts_eval->hooks();
+    params = o.parts_params.filter;
+    params_hash = parts_eval->params_hash();
+    params_json = parts_eval->params_json();
+  }
 
   const std::vector<std::size_t> positions = eval::shard_positions(o.sessions.size(), o.shard);
   std::vector<std::string> mine;
@@ -199,11 +251,12 @@ int run_eval(const std::vector<std::string>& args) {
                       : (" (shard " + std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count) +
                          " of " + std::to_string(o.sessions.size()) + ")")
                             .c_str(),
-      recognition::to_string(*method), recognition::params_hash(o.params).c_str(), o.db_path.c_str(),
-      db->objects.size(), o.jobs, o.jobs == 1 ? "" : "s");
+      recognition::to_string(*method), params_hash.c_str(), o.db_path.c_str(), db->objects.size(), o.jobs,
+      o.jobs == 1 ? "" : "s");
   std::size_t done = 0, cached = 0, stored = 0;
   auto outcomes = eval::run_sessions(
-      mine, *db, *method, o.params, o.jobs, [&](std::size_t i, const eval::SessionOutcome& out) {
+      mine, *db, *method, params, o.jobs,
+      [&](std::size_t i, const eval::SessionOutcome& out) {
         ++done;
         cached += out.from_cache ? 1 : 0;
         stored += out.stored ? 1 : 0;
@@ -216,7 +269,8 @@ int run_eval(const std::vector<std::string>& args) {
         if (!out.cache_error.empty())
           std::fprintf(stderr, "haptoscope: warning: %s: stored results not used: %s\n", mine[i].c_str(),
                        out.cache_error.c_str());
-      });
+      },
+      hooks);
   if (!outcomes) {
     std::fprintf(stderr, "haptoscope: %s\n", outcomes.error().message.c_str());
     return 1;
@@ -227,8 +281,8 @@ int run_eval(const std::vector<std::string>& args) {
 
   eval::EvalReport report;
   report.header.method = recognition::to_string(*method);
-  report.header.params_hash = recognition::params_hash(o.params);
-  report.header.params_json = recognition::params_to_json(o.params);
+  report.header.params_hash = params_hash;
+  report.header.params_json = params_json;
   report.header.database_hash = db->info.content_hash;
   report.header.sessions_total = o.sessions.size();
   report.header.sessions_hash = eval::sessions_hash(o.sessions);

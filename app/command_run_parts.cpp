@@ -10,6 +10,7 @@
 #include <string>
 
 #include "app/cli_args.hpp"
+#include "app/parts_args.hpp"
 #include "app/recognition_args.hpp"
 #include "app/run_output.hpp"
 #include "core/annotation/annotated_session.hpp"
@@ -166,27 +167,9 @@ int run_run_parts(const std::vector<std::string>& args) {
   if (parsed->positional.size() != 1) return fail("run: give one SESSION file");
   auto db_path = parsed->get("db");
   if (!db_path) return fail("run: --db DB is required");
-  ParsedArgs without_method = *parsed;
-  without_method.flags.erase("method");
-  if (auto it = without_method.flags.find("set"); it != without_method.flags.end()) {
-    // The parts' own names (part_*, parts::set_parts_param) are not recognition parameters.
-    std::erase_if(it->second, [](const std::string& a) { return a.rfind("part_", 0) == 0; });
-    if (it->second.empty()) without_method.flags.erase(it);
-  }
-  auto recognition = recognition_args_from(without_method);
-  if (!recognition) return fail(recognition.error().message);
-  parts::PartsParams params;
-  // The region filters' parameters: the parts defaults, then --params / --set on top of them.
-  if (parsed->has("params") || parsed->has("set") || parsed->has("no-free-space")) {
-    params.filter = recognition->params;
-    if (!parsed->has("params")) {  // --set / --no-free-space alone start from the parts defaults
-      params.filter = parts::PartsParams{}.filter;
-      if (parsed->has("no-free-space")) params.filter.use_free_space = false;
-      if (parsed->has("set"))
-        for (const std::string& a : parsed->flags.at("set"))
-          if (Status s = parts::set_parts_param(params, a); !s) return fail("--set: " + s.error().message);
-    }
-  }
+  auto parts_params = parts_params_from(*parsed);
+  if (!parts_params) return fail(parts_params.error().message);
+  const parts::PartsParams params = *parts_params;
   auto output = run_output_args_from(*parsed);
   if (!output) return fail(output.error().message);
   const int top = output->top;

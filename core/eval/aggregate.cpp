@@ -88,13 +88,21 @@ std::vector<StepAggregate> aggregate_runs(const std::vector<RunRecord>& runs) {
   for (std::size_t t = 0; t < steps; ++t) {
     StepAggregate a;
     a.step = static_cast<int>(t);
-    std::vector<double> pose, position, orientation, symmetric;
+    std::vector<double> pose, position, orientation, symmetric, part_pose;
     double time_sum = 0.0;
     for (const RunRecord& r : runs) {
       if (t >= r.steps.size()) continue;  // a shorter session: no value at this step
       const RunStep& s = r.steps[t];
       ++a.runs;
       time_sum += s.time_ms;
+      if (s.part) {
+        ++a.part_runs;
+        a.part_id_runs += s.part->id_correct ? 1 : 0;
+        if (s.part->correct) {
+          ++a.part_correct_runs;
+          part_pose.push_back(s.part->pose_error_m);
+        }
+      }
       if (!s.correct) continue;
       ++a.correct_runs;
       pose.push_back(s.pose_error_m);
@@ -104,6 +112,11 @@ std::vector<StepAggregate> aggregate_runs(const std::vector<RunRecord>& runs) {
     }
     a.recognition_rate = a.runs > 0 ? static_cast<double>(a.correct_runs) / a.runs : 0.0;
     a.time_ms = a.runs > 0 ? time_sum / a.runs : 0.0;
+    if (a.part_runs > 0) {
+      a.part_recognition_rate = static_cast<double>(a.part_correct_runs) / a.part_runs;
+      a.part_id_rate = static_cast<double>(a.part_id_runs) / a.part_runs;
+      if (!part_pose.empty()) a.part_pose_error_m = mean_of(part_pose);
+    }
     if (a.correct_runs > 0) {
       a.pose_error_m = mean_of(pose);
       a.pose_error_ci95_m = ci95_half_width(pose);

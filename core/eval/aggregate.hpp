@@ -13,10 +13,18 @@
 // - position / orientation error: the same means over the correct runs, bounds 4 cm / 1 rad when none;
 // - time_ms = mean step time over the runs;
 // - symmetric_pose_error_m / _ci95_m: as the pose error, of the symmetry-aware error (ADD-S).
+// - recognition by parts (runs whose steps carry RunStep::part, part_rate.hpp): part_recognition_rate
+//   = part_correct_runs / part_runs (a correct part in some region's top 5), part_id_rate = runs with
+//   a part of the true object in some region's top 5 at any pose, part_pose_error_m = mean over the
+//   part-correct runs of their best correct match's ADD-S (the tolerance bounds it), the bound 4 cm
+//   when none.
 // Sums run in the order of `runs`, so the same runs in the same order give bit-identical aggregates.
 
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "core/eval/part_rate.hpp"
 
 namespace haptoscope::eval {
 
@@ -27,7 +35,8 @@ struct RunStep {
   int true_rank = -1;  // 0-based rank of the true object's best hypothesis; -1: none
   double pose_error_m = 0.0, position_error_m = 0.0, orientation_error_rad = 0.0;  // bounded
   double time_ms = 0.0;
-  double symmetric_pose_error_m = 0.0;  // ADD-S (engine::symmetric_pose_error), bounded
+  double symmetric_pose_error_m = 0.0;                 // ADD-S (engine::symmetric_pose_error), bounded
+  std::optional<PartStepMetrics> part = std::nullopt;  // recognition by parts only (part_rate.hpp)
 };
 
 // One session run with one method: steps[k].step == k.
@@ -46,6 +55,9 @@ struct StepAggregate {
   double time_ms = 0.0;
   // The same mean and half-width for the symmetric (ADD-S) pose error; 4 cm / 0 when none is correct.
   double symmetric_pose_error_m = 0.0, symmetric_pose_error_ci95_m = 0.0;
+  // Recognition by parts (steps with RunStep::part); part_runs == 0 for the whole-object methods.
+  int part_runs = 0, part_correct_runs = 0, part_id_runs = 0;
+  double part_recognition_rate = 0.0, part_id_rate = 0.0, part_pose_error_m = kPartPoseErrorBound;
 };
 
 // The 0.975 quantile of Student's t distribution with `dof` >= 1 degrees of freedom (bisection on the

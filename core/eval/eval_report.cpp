@@ -93,6 +93,19 @@ Result<RunRecord> run_from_json(const Reader& rd, const ordered_json& j, const s
       HAPTOSCOPE_TRY(symmetric, rd.number(s, at, "symmetric_pose_error_m"));
       st.symmetric_pose_error_m = *symmetric_r;
     }
+    // Recognition by parts (part_rate.hpp): all four or none.
+    if (s.is_object() && s.contains("part_correct")) {
+      HAPTOSCOPE_TRY(part_correct, rd.field(s, at, "part_correct", ordered_json::value_t::boolean));
+      HAPTOSCOPE_TRY(part_id, rd.field(s, at, "part_id_correct", ordered_json::value_t::boolean));
+      HAPTOSCOPE_TRY(part_rank, rd.integer(s, at, "part_rank"));
+      HAPTOSCOPE_TRY(part_pose, rd.number(s, at, "part_pose_error_m"));
+      PartStepMetrics part;
+      part.correct = (*part_correct_r)->get<bool>();
+      part.id_correct = (*part_id_r)->get<bool>();
+      part.rank = static_cast<int>(*part_rank_r);
+      part.pose_error_m = *part_pose_r;
+      st.part = part;
+    }
     r.steps.push_back(st);
   }
   return r;
@@ -124,11 +137,19 @@ std::vector<RunRecord> records_of(const EvalReport& report) {
   return out;
 }
 
+bool has_part_metrics(const EvalReport& report) {
+  for (const PositionedRun& p : report.runs)
+    for (const RunStep& s : p.run.steps)
+      if (s.part) return true;
+  return false;
+}
+
 std::string report_to_json(const EvalReport& report) {
   ordered_json j;
   j["runs"] = report.runs.size();
+  const bool parts = has_part_metrics(report);
   ordered_json per_step = ordered_json::array();
-  for (const StepAggregate& a : aggregate_runs(records_of(report)))
+  for (const StepAggregate& a : aggregate_runs(records_of(report))) {
     per_step.push_back({{"step", a.step},
                         {"recognition_rate", a.recognition_rate},
                         {"pose_error_m", a.pose_error_m},
@@ -140,6 +161,14 @@ std::string report_to_json(const EvalReport& report) {
                         {"correct_runs", a.correct_runs},
                         {"symmetric_pose_error_m", a.symmetric_pose_error_m},
                         {"symmetric_pose_error_ci95_m", a.symmetric_pose_error_ci95_m}});
+    if (parts) {
+      ordered_json& o = per_step.back();
+      o["part_recognition_rate"] = a.part_recognition_rate;
+      o["part_correct_runs"] = a.part_correct_runs;
+      o["part_id_rate"] = a.part_id_rate;
+      o["part_pose_error_m"] = a.part_pose_error_m;
+    }
+  }
   j["per_step"] = std::move(per_step);
   const EvalHeader& h = report.header;
   j["method"] = h.method;
@@ -151,7 +180,7 @@ std::string report_to_json(const EvalReport& report) {
   ordered_json detail = ordered_json::array();
   for (const PositionedRun& p : report.runs) {
     ordered_json steps = ordered_json::array();
-    for (const RunStep& s : p.run.steps)
+    for (const RunStep& s : p.run.steps) {
       steps.push_back({{"step", s.step},
                        {"correct", s.correct},
                        {"true_rank", s.true_rank},
@@ -160,10 +189,22 @@ std::string report_to_json(const EvalReport& report) {
                        {"orientation_error_rad", s.orientation_error_rad},
                        {"time_ms", s.time_ms},
                        {"symmetric_pose_error_m", s.symmetric_pose_error_m}});
+      if (s.part) {
+        ordered_json& o = steps.back();
+        o["part_correct"] = s.part->correct;
+        o["part_id_correct"] = s.part->id_correct;
+        o["part_rank"] = s.part->rank;
+        o["part_pose_error_m"] = s.part->pose_error_m;
+      }
+    }
     detail.push_back(
         {{"position", p.position}, {"session", p.run.session}, {"object", p.run.object}, {"steps", steps}});
   }
   j["runs_detail"] = std::move(detail);
+  if (parts)
+    j["part_definition"] = {{"top_k", kPartTopK},
+                            {"pose_tolerance_m", kPartPoseTolerance},
+                            {"pose_error", "ADD-S of the part (dense points), bounded at 0.04 m"}};
   return j.dump(2);
 }
 
@@ -272,16 +313,25 @@ Result<EvalReport> merge_reports(const std::vector<std::pair<std::string, EvalRe
 }
 
 std::string aggregates_csv(const std::vector<StepAggregate>& aggregates) {
+  bool parts = false;
+  for (const StepAggregate& a : aggregates) parts = parts || a.part_runs > 0;
   std::string out =
       "step,runs,correct_runs,recognition_rate,pose_error_m,pose_error_ci95_m,position_error_m,"
-      "orientation_error_rad,time_ms,symmetric_pose_error_m,symmetric_pose_error_ci95_m\n";
-  char line[384];
+      "orientation_error_rad,time_ms,symmetric_pose_error_m,symmetric_pose_error_ci95_m";
+  out += parts ? ",part_recognition_rate,part_correct_runs,part_id_rate,part_pose_error_m\n" : "\n";
+  char line[512];
   for (const StepAggregate& a : aggregates) {
-    std::snprintf(line, sizeof(line), "%d,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", a.step, a.runs,
+    std::snprintf(line, sizeof(line), "%d,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", a.step, a.runs,
                   a.correct_runs, a.recognition_rate, a.pose_error_m, a.pose_error_ci95_m, a.position_error_m,
                   a.orientation_error_rad, a.time_ms, a.symmetric_pose_error_m,
                   a.symmetric_pose_error_ci95_m);
     out += line;
+    if (parts) {
+      std::snprintf(line, sizeof(line), ",%.9g,%d,%.9g,%.9g", a.part_recognition_rate, a.part_correct_runs,
+                    a.part_id_rate, a.part_pose_error_m);
+      out += line;
+    }
+    out += "\n";
   }
   return out;
 }

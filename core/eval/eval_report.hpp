@@ -15,6 +15,10 @@
 //                     "steps": [{"step", "correct", "true_rank", "pose_error_m", "position_error_m",
 //                                "orientation_error_rad", "time_ms", "symmetric_pose_error_m"}]}]}
 // (the symmetric_* fields, ADD-S, were added later: reading a report without them takes pose_error_m)
+// Recognition by parts (runs whose steps carry RunStep::part) adds, and only then: per_step
+// "part_recognition_rate", "part_correct_runs", "part_id_rate", "part_pose_error_m"; runs_detail steps
+// "part_correct", "part_id_correct", "part_rank", "part_pose_error_m"; and, last, "part_definition":
+// {"top_k", "pose_tolerance_m", "pose_error"}. The CSV then has four more columns (same names).
 
 #include <string>
 #include <utility>
@@ -52,6 +56,9 @@ struct EvalReport {
 
 [[nodiscard]] std::vector<RunRecord> records_of(const EvalReport& report);  // in position order
 
+// Some step of some run carries part metrics (recognition by parts).
+[[nodiscard]] bool has_part_metrics(const EvalReport& report);
+
 // Pretty-printed JSON (2-space indent) with the aggregates of records_of(report).
 [[nodiscard]] std::string report_to_json(const EvalReport& report);
 
@@ -65,7 +72,8 @@ struct EvalReport {
 [[nodiscard]] Result<EvalReport> merge_reports(const std::vector<std::pair<std::string, EvalReport>>& shards);
 
 // CSV with a header line: step,runs,correct_runs,recognition_rate,pose_error_m,pose_error_ci95_m,
-// position_error_m,orientation_error_rad,time_ms,symmetric_pose_error_m,symmetric_pose_error_ci95_m.
+// position_error_m,orientation_error_rad,time_ms,symmetric_pose_error_m,symmetric_pose_error_ci95_m
+// (+ part_recognition_rate,part_correct_runs,part_id_rate,part_pose_error_m when some step has parts).
 [[nodiscard]] std::string aggregates_csv(const std::vector<StepAggregate>& aggregates);
 
 }  // namespace haptoscope::eval

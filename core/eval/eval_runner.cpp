@@ -28,7 +28,8 @@ Result<AnnotatedSession> read_annotated(const std::string& path) {
 }
 
 Result<SessionOutcome> run_one(const std::string& path, const database::Database& db,
-                               recognition::Method method, const recognition::RecognitionParams& params) {
+                               recognition::Method method, const recognition::RecognitionParams& params,
+                               const MethodHooks& hooks) {
   const auto t0 = std::chrono::steady_clock::now();
   auto annotated = read_annotated(path);
   if (!annotated) return annotated.error();
@@ -39,6 +40,11 @@ Result<SessionOutcome> run_one(const std::string& path, const database::Database
   engine::RunOptions options;
   options.maps = false;  // metrics only
   options.annotation_hash = annotated->annotation_hash;
+  if (hooks.prepare) {
+    auto extension = hooks.prepare(*session, eng);
+    if (!extension) return make_error(path, "", extension.error().message);
+    options.extension = *extension;
+  }
   if (Status s = eng.start(*session, db, method, params, std::nullopt, options); !s) return s.error();
   const engine::RunSummary summary = eng.wait();
   if (summary.state != engine::RunState::finished)
@@ -55,6 +61,9 @@ Result<SessionOutcome> run_one(const std::string& path, const database::Database
     out.record.steps.push_back({r->step, m.correct, m.true_rank, m.pose_error_m, m.position_error_m,
                                 m.orientation_error_rad, r->times.total_ms, m.symmetric_pose_error_m});
   }
+  if (hooks.finish)
+    if (Status s = hooks.finish(*session, eng, out.record); !s)
+      return make_error(path, "", s.error().message);
   out.from_cache = summary.from_cache;
   out.stored = summary.stored;
   out.store_error = summary.store_error;
@@ -113,7 +122,7 @@ Result<recognition::Method> resolve_method(const std::vector<CheckedSession>& se
 Result<std::vector<SessionOutcome>> run_sessions(const std::vector<std::string>& paths,
                                                  const database::Database& db, recognition::Method method,
                                                  const recognition::RecognitionParams& params, int jobs,
-                                                 const OutcomeFn& on_done) {
+                                                 const OutcomeFn& on_done, const MethodHooks& hooks) {
   const std::size_t n = paths.size();
   std::vector<std::optional<SessionOutcome>> outcomes(n);
   std::vector<std::optional<Error>> errors(n);
@@ -125,7 +134,7 @@ Result<std::vector<SessionOutcome>> run_sessions(const std::vector<std::string>&
       if (failed.load()) return;
       const std::size_t i = next.fetch_add(1);
       if (i >= n) return;
-      auto r = run_one(paths[i], db, method, params);
+      auto r = run_one(paths[i], db, method, params, hooks);
       if (!r) {
         errors[i] = r.error();
         failed.store(true);

@@ -17,6 +17,7 @@
 
 #include "core/common/result.hpp"
 #include "core/database/database.hpp"
+#include "core/engine/engine.hpp"
 #include "core/eval/aggregate.hpp"
 #include "core/recognition/recognition_params.hpp"
 #include "core/recognition/recognizer.hpp"
@@ -53,6 +54,18 @@ struct SessionOutcome {
 // Called once per finished session, serialised (never concurrently): its 0-based index in `paths`.
 using OutcomeFn = std::function<void(std::size_t index, const SessionOutcome& outcome)>;
 
+// A method that needs more than the engine's defaults (recognition by parts, parts_eval.hpp). Called
+// on the worker that runs the session, concurrently for different sessions.
+struct MethodHooks {
+  // Before Engine::start: sets up `eng` for `session` (recognizer factory) and returns the run's
+  // extension (RunOptions::extension; it must not outlive `session`).
+  std::function<Result<std::shared_ptr<engine::MethodExtension>>(const session::Session& session,
+                                                                 engine::Engine& eng)>
+      prepare;
+  // After a finished run: adds the method's own metrics to `record` (one RunStep per step already).
+  std::function<Status(const session::Session& session, const engine::Engine& eng, RunRecord& record)> finish;
+};
+
 // Runs `paths` (already checked) with `jobs` >= 1 workers. Outcomes in the order of `paths`. On a
 // failure no new session starts and the error of the first failed session (in list order) is
 // returned, naming it.
@@ -60,6 +73,7 @@ using OutcomeFn = std::function<void(std::size_t index, const SessionOutcome& ou
                                                                const database::Database& db,
                                                                recognition::Method method,
                                                                const recognition::RecognitionParams& params,
-                                                               int jobs, const OutcomeFn& on_done = {});
+                                                               int jobs, const OutcomeFn& on_done = {},
+                                                               const MethodHooks& hooks = {});
 
 }  // namespace haptoscope::eval
