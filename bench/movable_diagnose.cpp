@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -39,6 +40,7 @@
 #include "core/recognition/hypothesis_ops.hpp"
 #include "core/recognition/icp.hpp"
 #include "core/recognition/motion_icp.hpp"
+#include "core/recognition/movable_motion.hpp"
 #include "core/recognition/recognition_params.hpp"
 #include "core/recognition/recognizer.hpp"
 
@@ -107,15 +109,6 @@ double mean_surface_distance(const geometry::Cloud& world, const database::Datab
 
 double angle(const geometry::Pose& T) { return geometry::rotation_angle(T.linear()); }
 
-// The movable method's ICP limits (bricpsf_movable.cpp, movable_icp()).
-recognition::IcpParams movable_icp(const recognition::RecognitionParams& p, double factor) {
-  recognition::IcpParams icp = recognition::icp_params(p);
-  icp.max_translation = factor * p.max_motion;
-  icp.max_rotation = std::min(std::numbers::pi, factor * p.max_motion_rotation);
-  icp.max_correspondence_distance = std::max(icp.max_correspondence_distance, p.max_motion);
-  return icp;
-}
-
 // Oracle totals over all sessions: tracked steps, sums of the pose error, ADD-S, dT error (m, rad).
 struct OracleTotals {
   int steps = 0;
@@ -136,6 +129,15 @@ struct RunTotals {
 
 // Batch RANSAC totals: steps, steps with a true-object registration, with one within 1 cm ADD-S
 // (raw + PCA normals, raw + pad normals).
+// Lineage of the near-true hypotheses (true object, ADD-S < 1 cm) in the run part, over all runs:
+// run-steps by state code, near proposals that entered the state, and what became of them one step
+// later (kept near, drifted beyond 1 cm while in the state, dropped by the resampling).
+struct TrackTotals {
+  int codes[5] = {0, 0, 0, 0, 0};  // '.', 'x', 'n', 't', 'T' (see track_code())
+  int entered = 0, kept = 0, drifted = 0, dropped = 0;
+  int runs_never_near = 0, runs_near_lost = 0, runs_near_not_top = 0, runs_top_at_end = 0;
+} g_track;
+
 struct RansacTotals {
   int steps = 0, true_a = 0, near_a = 0, true_b = 0, near_b = 0;
 } g_ransac;
@@ -165,16 +167,10 @@ void oracle(const Session& s, const database::Database& db, const recognition::R
             const Args& args) {
   const auto& gt = s.ts.session.ground_truth.T_world_object;
   const database::DatabaseObject& o = db.objects[static_cast<std::size_t>(s.ts.object)];
-  recognition::IcpParams icp = movable_icp(params, args.icp_factor);
+  // The method's own limits and prior (movable_motion.hpp), with the oracle's overrides.
+  recognition::IcpParams icp = recognition::movable_icp_params(params, args.icp_factor);
   icp.max_iterations = args.iterations;
-  recognition::MotionIcpParams mip;
-  mip.max_iterations = args.iterations;
-  mip.max_correspondence_distance = icp.max_correspondence_distance;
-  mip.max_translation = icp.max_translation;
-  mip.max_rotation = icp.max_rotation;
-  mip.convergence = icp.convergence;
-  mip.sigma_t = params.max_motion / 3.0;
-  mip.sigma_r = params.max_motion_rotation / 3.0;
+  recognition::MotionIcpParams mip = recognition::motion_icp_params(params, icp);
   mip.sigma_point = args.sigma_point;
   const recognition::EvaluationParams ev = recognition::evaluation_params(params);
   struct Track {
@@ -232,15 +228,42 @@ void oracle(const Session& s, const database::Database& db, const recognition::R
   }
 }
 
+// One run-step of the state: '.' the true object is not in the state, 'x' it is but no hypothesis of it
+// is within 1 cm ADD-S of the true pose, 'n' a near one is (not top-1), 't' top-1 is the true object
+// but not near, 'T' top-1 is the true object and near.
+char track_code(bool in_state, bool near_in_state, bool top_true, bool top_near) {
+  if (top_true) return top_near ? 'T' : 't';
+  if (near_in_state) return 'n';
+  return in_state ? 'x' : '.';
+}
+int code_index(char c) {
+  const std::string codes = ".xntT";
+  return static_cast<int>(codes.find(c));
+}
+
 void run(const Session& s, const database::Database& db, const recognition::RecognitionParams& params) {
   const auto& gt = s.ts.session.ground_truth.T_world_object;
   const database::DatabaseObject& o = db.objects[static_cast<std::size_t>(s.ts.object)];
   auto rec = recognition::make_recognizer(recognition::Method::bricpsf_movable, db, params,
                                           s.ts.session.metadata.seed);
   std::printf(
-      "  run: step | top1 object w wt_cont age | true: rank n(true) w wt_cont pen age pose(mm) ADD-S(mm) "
-      "map-align(mm) mapN\n");
+      "  run: step | top1 object w wt_cont age moved(mm) turned(deg) | true: rank n(true) w wt_cont pen age "
+      "moved turned pose(mm) ADD-S(mm) map-align(mm) mapN\n");
   const geometry::Cloud empty;
+  std::string codes;
+  std::set<std::int64_t> near_before;  // ids of the near-true hypotheses after the previous step
+  std::vector<int> entered_at;         // steps at which a near-true new hypothesis entered the state
+  int lost = 0;
+  std::map<std::int64_t, geometry::Pose> pose_before;  // id -> pose after the previous step
+  // The motion estimate of hypothesis `h` this step: translation of its origin (mm) and rotation (deg);
+  // -1 when it is new.
+  const auto motion_of = [&](const recognition::Hypothesis& h, double& moved, double& turned) {
+    moved = turned = -1.0;
+    const auto it = pose_before.find(h.id);
+    if (it == pose_before.end()) return;
+    moved = kMm * (h.T_world_object.translation() - it->second.translation()).norm();
+    turned = kDeg * angle(h.T_world_object * it->second.inverse());
+  };
   for (std::size_t k = 0; k < s.pc_new.size(); ++k) {
     recognition::StepInput in;
     in.step = static_cast<int>(k);
@@ -254,6 +277,39 @@ void run(const Session& s, const database::Database& db, const recognition::Reco
       continue;
     }
     const recognition::Hypothesis& top = out.ranked.front().hypothesis;
+    {
+      std::set<std::int64_t> near_now, in_state_ids;
+      bool in_state = false, entered = false;
+      for (const recognition::TrackedHypothesis& th : out.ranked) {
+        const recognition::Hypothesis& h = th.hypothesis;
+        in_state_ids.insert(h.id);
+        if (h.object != s.ts.object) continue;
+        in_state = true;
+        if (engine::symmetric_pose_error(o.model.fine_points, o.fine_tree, gt[k], h.T_world_object) >= 0.01)
+          continue;
+        near_now.insert(h.id);
+        if (h.origin_step == static_cast<int>(k) && h.origin == recognition::HypothesisOrigin::ransac) {
+          entered = true;
+          ++g_track.entered;
+        }
+      }
+      if (in.valid && !s.pc_new[k].empty())
+        for (const std::int64_t id : near_before) {
+          if (near_now.count(id))
+            ++g_track.kept;
+          else if (in_state_ids.count(id))
+            ++g_track.drifted;
+          else
+            ++g_track.dropped, ++lost;
+        }
+      if (entered) entered_at.push_back(static_cast<int>(k));
+      const bool top_true = top.object == s.ts.object;
+      const char c =
+          track_code(in_state, !near_now.empty(), top_true, top_true && near_now.count(top.id) > 0);
+      codes.push_back(c);
+      ++g_track.codes[code_index(c)];
+      near_before = std::move(near_now);
+    }
     int rank = -1, n_true = 0;
     for (std::size_t i = 0; i < out.ranked.size(); ++i)
       if (out.ranked[i].hypothesis.object == s.ts.object) {
@@ -269,22 +325,49 @@ void run(const Session& s, const database::Database& db, const recognition::Reco
       g_run.correct_1cm[k] += pe <= 0.01 ? 1 : 0;
       g_run.pose[k] += pe;
     }
-    std::printf("   %3zu | %-22s %.5f %.5f %2d |", k,
+    double top_moved = -1, top_turned = -1;
+    motion_of(top, top_moved, top_turned);
+    std::printf("   %3zu | %-22s %.5f %.5f %2d %5.1f %5.1f |", k,
                 db.objects[static_cast<std::size_t>(top.object)].info.name.c_str(), top.evaluation.weight,
-                top.evaluation.wt_cont, static_cast<int>(k) - top.origin_step);
+                top.evaluation.wt_cont, static_cast<int>(k) - top.origin_step, top_moved, top_turned);
+    const auto remember = [&] {
+      pose_before.clear();
+      for (const recognition::TrackedHypothesis& th : out.ranked)
+        pose_before[th.hypothesis.id] = th.hypothesis.T_world_object;
+    };
     if (rank < 0) {
       std::printf(" rank -1\n");
+      remember();
       continue;
     }
     const recognition::TrackedHypothesis& th = out.ranked[static_cast<std::size_t>(rank)];
     const recognition::Hypothesis& h = th.hypothesis;
-    std::printf(" %3d %3d %.5f %.5f %.3f %2d %6.1f %6.1f %6.2f %4zu\n", rank, n_true, h.evaluation.weight,
-                h.evaluation.wt_cont, h.evaluation.weight / h.evaluation.wt_cont,
-                static_cast<int>(k) - h.origin_step,
+    double moved = -1, turned = -1;
+    motion_of(h, moved, turned);
+    remember();
+    std::printf(" %3d %3d %.5f %.5f %.3f %2d %5.1f %5.1f %6.1f %6.1f %6.2f %4zu\n", rank, n_true,
+                h.evaluation.weight, h.evaluation.wt_cont, h.evaluation.weight / h.evaluation.wt_cont,
+                static_cast<int>(k) - h.origin_step, moved, turned,
                 kMm * engine::pose_error(o.model.fine_points, gt[k], h.T_world_object),
                 kMm * engine::symmetric_pose_error(o.model.fine_points, o.fine_tree, gt[k], h.T_world_object),
                 kMm * mean_surface_distance(th.map, o, gt[k]), th.map.size());
   }
+  std::string entered;
+  for (const int k : entered_at) {
+    if (!entered.empty()) entered.push_back(',');
+    entered.append(std::to_string(k));
+  }
+  std::printf("  track: %s | near proposals entered at steps [%s], near hypotheses dropped %d\n",
+              codes.c_str(), entered.c_str(), lost);
+  const bool ever_near = codes.find_first_of("nT") != std::string::npos;
+  if (!codes.empty() && codes.back() == 'T')
+    ++g_track.runs_top_at_end;
+  else if (!ever_near)
+    ++g_track.runs_never_near;
+  else if (codes.back() == 'n')
+    ++g_track.runs_near_not_top;
+  else
+    ++g_track.runs_near_lost;
 }
 
 void ransac(const Session& s, const database::Database& db, const recognition::RecognitionParams& params,
@@ -367,6 +450,16 @@ int main(int argc, char** argv) {
         "mean pose error of the correct %.1f mm\n",
         k, g_run.runs[k], g_run.correct[k], g_run.in_state[k], g_run.correct_1cm[k],
         g_run.correct[k] > 0 ? kMm * g_run.pose[k] / g_run.correct[k] : 0.0);
+  if (!g_run.runs.empty())
+    std::printf(
+        "track total: run-steps '.' %d (true object not in the state), 'x' %d (in it, none within 1 cm "
+        "ADD-S), 'n' %d (near, not top-1), 't' %d (top-1, not near), 'T' %d (top-1 and near); near "
+        "proposals entered %d; a step later near hypotheses kept %d, drifted %d, dropped %d; runs at "
+        "the last step: top-1 near %d, near in the state not top-1 %d, near once then lost %d, never "
+        "near %d\n",
+        g_track.codes[0], g_track.codes[1], g_track.codes[2], g_track.codes[3], g_track.codes[4],
+        g_track.entered, g_track.kept, g_track.drifted, g_track.dropped, g_track.runs_top_at_end,
+        g_track.runs_near_not_top, g_track.runs_near_lost, g_track.runs_never_near);
   if (g_ransac.steps > 0)
     std::printf(
         "ransac total: %d valid steps; true object registered: raw+PCA %d, raw+pad %d; within 1 cm "

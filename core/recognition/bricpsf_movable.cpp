@@ -1,6 +1,6 @@
 // "bricpsf-movable": BRICPSF for movable objects (METHOD.md §7, thesis §5.5). No shared cumulative
 // cloud and no free space: each hypothesis carries its own map PC^k_cum,t (world frame). Per valid step:
-//   motion estimate: ICP of PC_new,t onto the object at T_k gives dT (limited, see movable_icp());
+//   motion estimate: ICP of PC_new,t onto the object at T_k gives dT (limited, see movable_motion.hpp);
 //   T_k <- dT T_k; map <- voxel_grid_filter(dT map ∪ PC_new,t, voxel_leaf);
 //   Eq 5.5 weight: penalty_pts * penalty_icp * wt_cont(map vs object at the new pose);
 //   new hypotheses: Batch RANSAC on PC_new,t (N = num_triplets_movable, penalty_icp = 1, map = PC_new,t
@@ -38,46 +38,16 @@
 // A step with no more than min_valid_points new points, or StepInput::valid false, keeps the state
 // (the object is taken as not moved); its history records the step unchanged.
 
-#include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <utility>
 
 #include "core/geometry/voxel_grid.hpp"
 #include "core/recognition/hypothesis_state.hpp"
 #include "core/recognition/motion_icp.hpp"
+#include "core/recognition/movable_motion.hpp"
 
 namespace haptoscope::recognition::detail {
 namespace {
-
-// ICP for the motion estimate: the object may move up to max_motion / max_motion_rotation per step
-// and the hypothesis pose may need correcting on top of that, and Eq 5.5 penalises estimates beyond
-// twice the maximum motion — so the ICP limit is three times the maximum motion (the penalty band
-// (2x, 3x] stays reachable), and pairs are accepted up to at least the maximum motion.
-IcpParams movable_icp(const RecognitionParams& p) {
-  IcpParams icp = icp_params(p);
-  icp.max_iterations = p.icp_max_iterations_movable;
-  icp.max_translation = 3.0 * p.max_motion;
-  icp.max_rotation = std::min(std::numbers::pi, 3.0 * p.max_motion_rotation);
-  icp.max_correspondence_distance = std::max(icp.max_correspondence_distance, p.max_motion);
-  return icp;
-}
-
-// The MAP motion estimate's parameters: the same limits, pairs, iterations and stopping rule as the
-// ICP above; the prior is the motion model the maximum motion stands for (max_motion = 3 sigma_t,
-// max_motion_rotation = 3 sigma_r).
-MotionIcpParams motion_icp_params(const RecognitionParams& p, const IcpParams& icp) {
-  MotionIcpParams m;
-  m.max_iterations = icp.max_iterations;
-  m.max_correspondence_distance = icp.max_correspondence_distance;
-  m.max_translation = icp.max_translation;
-  m.max_rotation = icp.max_rotation;
-  m.convergence = icp.convergence;
-  m.sigma_t = p.max_motion / 3.0;
-  m.sigma_r = p.max_motion_rotation / 3.0;
-  m.sigma_point = p.sigma_point_movable;
-  return m;
-}
 
 class BricpsfMovable final : public Recognizer {
  public:
@@ -88,7 +58,7 @@ class BricpsfMovable final : public Recognizer {
     ransac_params_.num_triplets = params.num_triplets_movable;
     ransac_params_.d_outlier = params.d_outlier_movable;  // Eq 5.5's wt_cont scale (Decision above)
     eval_ = evaluation_params(ransac_params_);
-    icp_ = movable_icp(params);
+    icp_ = movable_icp_params(params);
     motion_icp_ = motion_icp_params(params, icp_);
   }
 
