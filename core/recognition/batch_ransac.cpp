@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <queue>
@@ -118,7 +119,7 @@ class ThreadBounds {
 // input normals (one per contact point).
 struct GeometricSearch {
   int count = 0;  // registrations per triplet drawn by geometry (<= R)
-  std::optional<GeometricIndex> index;
+  std::shared_ptr<const GeometricIndex> index;  // shared_geometric_index: kept across steps
   const std::vector<Eigen::Vector3d>* normals = nullptr;
 };
 
@@ -395,7 +396,7 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
   GeometricSearch geometric;
   if (geometric_count > 0) {
     geometric.count = geometric_count;
-    geometric.index.emplace(db);
+    geometric.index = shared_geometric_index(db);
     geometric.normals = normals;
   }
   const int n_jobs = static_cast<int>(jobs.size());

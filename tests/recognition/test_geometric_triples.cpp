@@ -62,8 +62,11 @@ TEST(GeometricTriples, IndexVisitsEveryPointInTheDistanceBandAndFewOthers) {
     const Vec3 q(u(rng), u(rng), u(rng));
     const double lo = d(rng) - 0.01, hi = lo + 0.01;  // lo < 0 in some trials: a ball
     std::set<int> seen;
-    index.for_each_near_band(object, q, lo, hi,
-                             [&](int j) { EXPECT_TRUE(seen.insert(j).second) << "twice"; });
+    index.for_each_near_band(object, q, lo, hi, [&](int j, const Vec3& pj, const Eigen::Vector3d& nj) {
+      EXPECT_TRUE(seen.insert(j).second) << "twice";
+      EXPECT_EQ(pj, m.coarse_points[static_cast<std::size_t>(j)]);
+      EXPECT_EQ(nj, m.coarse_normals[static_cast<std::size_t>(j)]);
+    });
     for (std::size_t j = 0; j < m.coarse_points.size(); ++j) {
       const double dist = (m.coarse_points[j] - q).norm();
       if (dist >= lo && dist <= hi && m.coarse_normals[j].squaredNorm() > 0.5) {
