@@ -251,6 +251,7 @@ void run(const Session& s, const database::Database& db, const recognition::Reco
       "moved turned pose(mm) ADD-S(mm) map-align(mm) mapN\n");
   const geometry::Cloud empty;
   std::string codes;
+  std::string objects_in_state;        // distinct objects in the state per step
   std::set<std::int64_t> near_before;  // ids of the near-true hypotheses after the previous step
   std::vector<int> entered_at;         // steps at which a near-true new hypothesis entered the state
   int lost = 0;
@@ -279,6 +280,9 @@ void run(const Session& s, const database::Database& db, const recognition::Reco
     const recognition::Hypothesis& top = out.ranked.front().hypothesis;
     {
       std::set<std::int64_t> near_now, in_state_ids;
+      std::set<int> objects;
+      for (const recognition::TrackedHypothesis& th : out.ranked) objects.insert(th.hypothesis.object);
+      objects_in_state += (objects_in_state.empty() ? "" : " ") + std::to_string(objects.size());
       bool in_state = false, entered = false;
       for (const recognition::TrackedHypothesis& th : out.ranked) {
         const recognition::Hypothesis& h = th.hypothesis;
@@ -357,8 +361,10 @@ void run(const Session& s, const database::Database& db, const recognition::Reco
     if (!entered.empty()) entered.push_back(',');
     entered.append(std::to_string(k));
   }
-  std::printf("  track: %s | near proposals entered at steps [%s], near hypotheses dropped %d\n",
-              codes.c_str(), entered.c_str(), lost);
+  std::printf(
+      "  track: %s | near proposals entered at steps [%s], near hypotheses dropped %d | objects in the state "
+      "per step: %s\n",
+      codes.c_str(), entered.c_str(), lost, objects_in_state.c_str());
   const bool ever_near = codes.find_first_of("nT") != std::string::npos;
   if (!codes.empty() && codes.back() == 'T')
     ++g_track.runs_top_at_end;

@@ -34,6 +34,16 @@
 // error 15.8 -> 8.6 mm and 13.9 -> 10.0 mm, steps within 1 cm 40 -> 72 % and 43 -> 69 %, motion error
 // 11.7 mm / 14.3 deg -> 8.5 mm / 7.6 deg (docs/accuracy.md "Session 6: movable").
 // sigma_point_movable = 0 keeps the thesis's point-to-point ICP (through ops_).
+// **Decision** (new hypotheses per object; project choice, not in the thesis): Batch RANSAC's hypotheses
+// of a step are taken at most max_fresh_per_object_movable (3) per object, best first, the first valid
+// step's np (the initial state) included. Eq 5.6 protects the hypotheses of the first valid step (they
+// carry the most points): a hypothesis born later starts at penalty_pts = 0.8 and needs a wt_cont
+// 5-20 % above theirs to overtake, while the maps' wt_cont differ by 1-3 % (each step's patch is fitted
+// to every hypothesis' object by its own motion estimate). So what the first step admits decides most
+// runs, and the np best registrations of one step's points were near-copies of a few objects: the true
+// object was in the state at 3 of 8 first steps (bench_movable_diagnose --part run, 12 + 12 sessions;
+// docs/accuracy.md "Session 7: movable"). With at most 3 per object, >= 34 objects enter the first
+// state and >= 7 each later step; the true object's map then competes at equal penalty_pts.
 // Near-identical evolved hypotheses keep only the oldest, as in bricpsf (hypothesis_state.hpp).
 // A step with no more than min_valid_points new points, or StepInput::valid false, keeps the state
 // (the object is taken as not moved); its history records the step unchanged.
@@ -116,7 +126,8 @@ class BricpsfMovable final : public Recognizer {
         input.new_point_features->size() == pc_new.size())
       ransac_input.features = input.new_point_features;  // §9.1: each image's own FPFH
     ransac_input.ops = &ops_;
-    ransac_input.keep = params_.num_hypotheses;  // only the best np are used
+    ransac_input.keep = params_.num_hypotheses;                           // only the best np are used
+    ransac_input.keep_per_object = params_.max_fresh_per_object_movable;  // Decision above
     RansacRun run =
         run_ransac(ransac_input, db_, ransac_params_, ransac_seed(base_, input.step), cancel, out.times);
     if (run.stats.cancelled) return cancel_step(out, state_, t0);

@@ -113,6 +113,10 @@ constexpr ParamDescriptor kTable[] = {
   {"sigma_point_movable", &P::sigma_point_movable, "m", 0.0, 1.0, false, "§5.5",
    "std dev of a contact point's distance to the object in the movable motion estimate, weighed against the "
    "motion prior N(0, max_motion / 3) (0: the thesis's point-to-point ICP; not in the thesis)"},
+  {"max_fresh_per_object_movable", &P::max_fresh_per_object_movable, "count", 0.0, 100000.0, false, "§5.5",
+   "at most this many of the movable method's Batch RANSAC hypotheses per object and step, the first step's "
+   "np included, so that near-copies of a few objects do not fill the state that Eq 5.6 then protects (0: no "
+   "limit, the thesis; not in it)"},
 };
 // clang-format on
 

@@ -72,9 +72,12 @@ struct RecognitionParams {
                                         // it cannot carry convergence over steps as the static filter does)
   double d_outlier_movable = 0.01;      // m: Eq 4.1 d_outlier of the movable method's wt_cont (Eq 5.5;
                                     // not in the thesis: at 0.20 m wt_cont ~ 0.999 and Eq 5.6 ranks alone)
-  double sigma_point_movable = 0.003;  // m: the motion estimate's point-to-plane residual std dev against
-                                       // its N(max_motion / 3) motion prior (0: the thesis's point-to-
-                                       // point ICP; not in the thesis; motion_icp.hpp)
+  double sigma_point_movable = 0.003;    // m: the motion estimate's point-to-plane residual std dev against
+                                         // its N(max_motion / 3) motion prior (0: the thesis's point-to-
+                                         // point ICP; not in the thesis; motion_icp.hpp)
+  int max_fresh_per_object_movable = 3;  // at most this many of the movable method's Batch RANSAC
+                                         // hypotheses per object and step (the first step's np included;
+                                         // 0: no limit, the thesis; not in it; bricpsf_movable.cpp)
 };
 
 // One row of the descriptor table.

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -206,6 +207,40 @@ TEST(BricpsfMovable, MotionEstimateLimitedToThreeTimesTheMaximumMotion) {
   for (const auto& h : out.ranked) evolved += h.hypothesis.origin == HypothesisOrigin::evolved;
   EXPECT_GT(evolved, 0);
   EXPECT_GT(expect_within_icp_limit(out, 3 * 0.002, 3 * 0.02), 0.0059);
+}
+
+// max_fresh_per_object_movable (a project choice, bricpsf_movable.cpp): the first step's state (the np
+// best Batch RANSAC hypotheses) and each later step's new hypotheses hold at most that many per object;
+// without the limit the same input fills the state with more of one object.
+TEST(BricpsfMovable, NewHypothesesAtMostMaxFreshPerObject) {
+  const database::Database& db = small_database();
+  const Cloud shape = object_cloud(db, "blocks");
+  const auto most_of_one_object = [&](const StepOutput& out, int step_born) {
+    std::vector<int> count(db.objects.size(), 0);
+    int most = 0;
+    for (const TrackedHypothesis& th : out.ranked)
+      if (th.hypothesis.origin_step == step_born)
+        most = std::max(most, ++count[static_cast<std::size_t>(th.hypothesis.object)]);
+    return most;
+  };
+  for (const int cap : {0, 2}) {
+    RecognitionParams params = movable_params();
+    params.max_fresh_per_object_movable = cap;
+    auto r = make_recognizer(Method::bricpsf_movable, db, params, 5);
+    Pose truth = random_pose(6);
+    const StepOutput first = movable_step(*r, 0, transformed(shape, truth));
+    truth = truth * step_motion();
+    const StepOutput second = movable_step(*r, 1, transformed(shape, truth));
+    ASSERT_FALSE(first.ranked.empty());
+    if (cap == 0) {
+      EXPECT_GT(most_of_one_object(first, 0), 2);  // the limit below has something to limit
+      EXPECT_EQ(first.ranked.size(), static_cast<std::size_t>(params.num_hypotheses));
+    } else {
+      EXPECT_LE(most_of_one_object(first, 0), cap);
+      EXPECT_LE(most_of_one_object(second, 1), cap);
+      EXPECT_LE(first.ranked.size(), static_cast<std::size_t>(cap) * db.objects.size());
+    }
+  }
 }
 
 }  // namespace
