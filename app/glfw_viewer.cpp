@@ -123,6 +123,7 @@ Status run_glfw_viewer(const ViewOptions& options) {
     model->set_worker_nice(engine::kWorkerNice);  // after a run's first step, the worker yields to the frames
     model->set_on_publish([] { glfwPostEmptyEvent(); });  // a published step wakes the loop at once
     auto ui = std::make_unique<widgets::ViewerUi>();      // holds GL resources: destroyed before the context
+    ui->progressive_scene = true;  // a streaming re-run draws the older contacts with a budget (scene_detail.hpp)
     if (Status s = ui->recent.load(widgets::user_config_file("recent.json")); !s)
       model->log().error("recent files: " + s.error().message + " (kept as " + ui->recent.path +
                          ".bad; starting a new list)");

@@ -21,7 +21,12 @@
 // recognises it with the default parameters: 51.6k cumulative points at step 39 and ~3k free-space
 // points (res_free 4 cm), so the frames draw what a user opening such a session sees.
 // A frame is timed from begin_imgui_frame() to glFinish().
-// Usage: bench_viewer_frame [OBJECT] (default hex_nut; an asset name from assets/manifest.json)
+// While a re-run streams, the 3-D Scene draws the older contacts within a point budget, as the GLFW
+// viewer does (widgets/scene_detail.hpp); --full-quality draws the full cloud every frame (the viewer
+// before session 7), for an A/B in the same window. The first frame after the re-run (the full cloud
+// again) is printed beside.
+// Usage: bench_viewer_frame [OBJECT] [--full-quality] [--play N] (default hex_nut; an asset name from
+// assets/manifest.json; --play N: only play the cached steps N times, printing wall and CPU time, for perf)
 
 #include <GL/glew.h>  // glFinish (GL/osmesa.h stays in osmesa_context.cpp)
 #include <imgui.h>
@@ -35,6 +40,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -87,8 +93,9 @@ struct Viewer {
   std::condition_variable wake;
   bool woken = false;
   int frames_since_input = widgets::kFramesAfterInput;  // no input yet
-  Viewer() {
+  explicit Viewer(bool progressive) {
     ui.headless = true;
+    ui.progressive_scene = progressive;  // as the GLFW viewer (scene_detail.hpp), unless --full-quality
     model.set_worker_nice(engine::kWorkerNice);  // as the GLFW viewer (app/glfw_viewer.cpp)
     model.set_on_publish([this] {
       std::lock_guard lock(wake_mutex);
@@ -270,11 +277,15 @@ OpenTimes open_session_timed(Viewer& v, const std::string& session) {
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // figures show as they come (runs are long under load)
   std::string object = "hex_nut";
-  int play_only = 0;  // --play N: only play the cached steps N times (for perf), then exit
+  int play_only = 0;
+  bool full_quality = false;  // --full-quality: no point budget while streaming (the viewer before session 7)
+                              // // --play N: only play the cached steps N times (for perf), then exit
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--play" && i + 1 < argc)
       play_only = std::atoi(argv[++i]);
+    else if (a == "--full-quality")
+      full_quality = true;
     else
       object = a;
   }
@@ -283,6 +294,10 @@ int main(int argc, char** argv) {
   fs::create_directories(dir);
   const std::string session = (dir / "session.hsession").string(), db = (dir / "objects.hdb").string();
   const int sensels = write_dense_session(session);
+  std::printf("3-D Scene while a re-run streams: %s\n",
+              full_quality
+                  ? "the full cloud every frame (--full-quality)"
+                  : "older contacts within a point budget (widgets/scene_detail.hpp), as the GLFW viewer");
   std::printf("session: %d steps, %d pads of %dx%d sensels at %.0f mm (crate tiles), %d contact sensels\n",
               kSteps, kPads, kPadRows, kPadCols, 1000 * kPitch, sensels);
   build_database(object, db);
@@ -296,14 +311,14 @@ int main(int argc, char** argv) {
 
   {
     // 3. Open to first frame: no stored results (the engine starts), then with them (the cache).
-    auto cold = std::make_unique<Viewer>();
+    auto cold = std::make_unique<Viewer>(!full_quality);
     if (Status s = cold->model.open_database(db); !s) die(s.error().message);
     const OpenTimes no_results = open_session_timed(*cold, session);
     const auto run0 = Clock::now();
     cold->model.wait_for_run();
     const double run_s = ms_since(run0) / 1000.0 + no_results.first_results_ms / 1000.0;
     cold.reset();
-    auto warm = std::make_unique<Viewer>();
+    auto warm = std::make_unique<Viewer>(!full_quality);
     if (Status s = warm->model.open_database(db); !s) die(s.error().message);
     const OpenTimes cached = open_session_timed(*warm, session);
     warm->model.wait_for_run();
@@ -316,13 +331,18 @@ int main(int argc, char** argv) {
                 last, snap->cumulative_cloud.size(), snap->free_space_cloud.size(), run_s);
 
     if (play_only > 0) {  // perf: only new-step frames (cached results, a new step every frame)
-      std::vector<double> t;
+      std::vector<double> t, cpu;
       for (int r = 0; r < play_only; ++r)
         for (int k = 0; k <= last; ++k) {
           warm->model.set_step(k);
+          timespec c0{}, c1{};
+          clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
           t.push_back(warm->frame());
+          clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+          cpu.push_back(1e3 * (c1.tv_sec - c0.tv_sec) + 1e-6 * (c1.tv_nsec - c0.tv_nsec));
         }
       print_times("engine idle, a new step every frame (layers rebuilt)", t);
+      print_times("  CPU time of those frames (all threads)", cpu);
       warm.reset();
       widgets::shutdown_gl_renderer();
       widgets::destroy_imgui_context();
@@ -367,11 +387,17 @@ int main(int argc, char** argv) {
       }
       const double wall_s = ms_since(t0) / 1000.0;
       const bool done = !warm->model.engine_running();
+      double after_ms = 0.0;  // the first frame after the run: the full cloud is drawn again
+      if (done) {
+        warm->wait_for_next_frame();
+        after_ms = warm->frame();
+      }
       std::printf("  %s:\n", what);
       print_times("  all frames", all);
       print_times("  the frames showing a new step (3-D rebuilt)", new_step);
       std::printf("    new steps on screen %d of %d; re-run %s %.1f s (the worker alone: %.1f s)\n", reached,
                   warm->model.steps(), done ? "finished in" : "NOT finished after", wall_s, run_s);
+      if (done) std::printf("    the first frame after the run (the whole cloud again): %.1f ms\n", after_ms);
       warm->model.cancel_engine();
       warm->model.wait_for_run();
       return all;

@@ -38,19 +38,31 @@ ContactSplit split_contacts(const engine::StepResult& snapshot, bool by_height) 
   return out;
 }
 
-ContactSplit ContactLayer::update(const engine::StepResult& snapshot, bool by_height) {
+ContactSplit ContactLayer::update(const engine::StepResult& snapshot, bool by_height, std::size_t stride) {
   ContactSplit split = split_contacts(snapshot, by_height);
+  stride = std::max<std::size_t>(1, stride);
+  geometry::Cloud sparse;  // every stride-th older point (stride > 1 only)
+  std::vector<Rgb> sparse_colours;
+  if (stride > 1) {
+    sparse.reserve(split.older.size() / stride + 1);
+    sparse_colours.reserve(split.older.size() / stride + 1);
+    for (std::size_t i = 0; i < split.older.size(); i += stride) {
+      sparse.push_back(split.older[i]);
+      sparse_colours.push_back(split.older_colours[i]);
+    }
+  }
+  const geometry::Cloud& older = stride > 1 ? sparse : split.older;
+  const std::vector<Rgb>& colours = stride > 1 ? sparse_colours : split.older_colours;
   std::size_t same = 0;  // the first point (or colour) that differs from what is shown
-  const std::size_t n = std::min(shown_.size(), split.older.size());
-  while (same < n && shown_[same] == split.older[same] && shown_colours_[same] == split.older_colours[same])
-    ++same;
+  const std::size_t n = std::min(shown_.size(), older.size());
+  while (same < n && shown_[same] == older[same] && shown_colours_[same] == colours[same]) ++same;
   kept_ = same;
-  layer_.set_points_from(same, split.older, split.older_colours, {});
+  layer_.set_points_from(same, older, colours, {});
   shown_.resize(same);
-  shown_.insert(shown_.end(), split.older.begin() + static_cast<std::ptrdiff_t>(same), split.older.end());
+  shown_.insert(shown_.end(), older.begin() + static_cast<std::ptrdiff_t>(same), older.end());
   shown_colours_.resize(same);
-  shown_colours_.insert(shown_colours_.end(), split.older_colours.begin() + static_cast<std::ptrdiff_t>(same),
-                        split.older_colours.end());
+  shown_colours_.insert(shown_colours_.end(), colours.begin() + static_cast<std::ptrdiff_t>(same),
+                        colours.end());
   return split;
 }
 

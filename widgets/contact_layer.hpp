@@ -28,8 +28,10 @@ struct ContactSplit {
 class ContactLayer {
  public:
   explicit ContactLayer(vtkRenderer* renderer) : layer_(renderer) {}
-  // Shows the snapshot's older points; returns the split (for the current-step layer).
-  ContactSplit update(const engine::StepResult& snapshot, bool by_height);
+  // Shows the snapshot's older points, or every stride-th of them (older indices 0, stride, 2 stride ...:
+  // a streaming re-run's point budget, widgets/scene_detail.hpp); returns the whole split (for the
+  // current-step layer). The shown prefix is kept as for stride 1 when the stride stays the same.
+  ContactSplit update(const engine::StepResult& snapshot, bool by_height, std::size_t stride = 1);
   void clear();
   void set_style(float point_size, float opacity, bool spheres) {
     layer_.set_style(point_size, opacity, spheres);

@@ -16,6 +16,7 @@
 #include "widgets/panel.hpp"
 #include "widgets/parts_scene_layer.hpp"
 #include "widgets/point_layer.hpp"
+#include "widgets/scene_detail.hpp"
 #include "widgets/scene_edges_layer.hpp"
 #include "widgets/scene_object_layers.hpp"
 #include "widgets/slider_fit.hpp"
@@ -63,6 +64,7 @@ struct ScenePanelState {
   std::optional<bool> pending_edges;             // from a recipe, applied once the edge layer exists
   bool built_by_height = false;                  // the contacts' colour mode the layers were built with
   bool built_points = false;                     // the hypothesis's points were coloured (shown)
+  SceneDetail detail;  // older contacts drawn (a streaming re-run: scene_detail.hpp)
   SceneLayers layers;
   std::optional<DrawnSlider> opacity_slider;  // the free-space opacity slider as drawn (figure recipes)
 };
@@ -93,8 +95,10 @@ bool hypothesis_points_shown(const ScenePanelState& s) {
   return l.hypothesis && (l.hypothesis_points || (l.surface.mesh && !s.surfaces->has_hypothesis()));
 }
 
-void rebuild_layers(ScenePanelState& s, const ViewerModel& model, bool wait_for_meshes) {
+void rebuild_layers(ScenePanelState& s, const ViewerModel& model, bool wait_for_meshes,
+                    const SceneDetail& detail) {
   const auto& snap = model.current();
+  s.detail = detail;
   s.built_for = snap;
   s.built_selection = model.selected_id();
   s.built_truth = model.ground_truth_revision();
@@ -114,7 +118,7 @@ void rebuild_layers(ScenePanelState& s, const ViewerModel& model, bool wait_for_
   }
   // Contacts: older points coloured by acquisition step (or by height over the cloud's z range),
   // updated in place (contact_layer.hpp); this step's points apart (highlighted).
-  const ContactSplit split = s.contacts->update(*snap, s.layers.colour_by_height);
+  const ContactSplit split = s.contacts->update(*snap, s.layers.colour_by_height, detail.older_stride);
   geometry::Cloud newest;
   newest.reserve(split.current.size());
   for (const std::size_t i : split.current) newest.push_back(snap->cumulative_cloud[i]);
@@ -148,7 +152,7 @@ void rebuild_layers(ScenePanelState& s, const ViewerModel& model, bool wait_for_
 void apply_style(ScenePanelState& s, float scale) {
   const SceneLayers& l = s.layers;
   const float size = l.point_size * scale;
-  s.contacts->set_style(size, 1.0f, true);
+  s.contacts->set_style(size * s.detail.older_point_scale, 1.0f, true);
   s.current->set_style(size * 1.4f, 1.0f, true);
   s.free_space->set_style(size * 0.8f, l.free_opacity, false);
   s.hypothesis->set_style(std::max(1.0f, size * 0.5f), 0.85f, false);
@@ -250,6 +254,18 @@ void draw_toolbar(ScenePanelState& s) {
   }
 }
 
+// This frame's detail: a point budget for the older contacts while a run streams into a view that
+// follows the newest step in the interactive viewer (scene_detail.hpp), else the full cloud.
+SceneDetail frame_detail(const PanelContext& ctx) {
+  const auto& snap = ctx.model.current();
+  SceneDetailInput in;
+  in.progressive = ctx.ui.progressive_scene;
+  in.engine_running = ctx.model.engine_running();
+  in.following = snap && ctx.model.step() + 1 == ctx.model.published();
+  in.older_points = snap ? snap->cumulative_cloud.size() : 0;  // an upper bound: this step's points are apart
+  return scene_detail(in);
+}
+
 }  // namespace
 
 void draw_scene_panel(PanelContext& ctx) {
@@ -266,12 +282,14 @@ void draw_scene_panel(PanelContext& ctx) {
   s.edges->update(ctx.model, s.layers.point_size * ctx.ui.scale);
   s.regions->draw_toggle(ctx.model);
   s.regions->update(ctx.model, s.layers.point_size * ctx.ui.scale);
+  const SceneDetail detail = frame_detail(ctx);
   if (s.built_for != ctx.model.current() || s.built_selection != ctx.model.selected_id() ||
       s.built_truth != ctx.model.ground_truth_revision() || !s.surfaces_complete ||
       s.built_surface.pad_images != s.layers.surface.pad_images ||
       s.built_surface.residual_range_mm != s.layers.surface.residual_range_mm ||
-      s.built_by_height != s.layers.colour_by_height || (hypothesis_points_shown(s) && !s.built_points))
-    rebuild_layers(s, ctx.model, ctx.ui.headless);
+      s.built_by_height != s.layers.colour_by_height || (hypothesis_points_shown(s) && !s.built_points) ||
+      detail.older_stride != s.detail.older_stride)
+    rebuild_layers(s, ctx.model, ctx.ui.headless, detail);
   apply_style(s, ctx.ui.scale);
   if (s.pending_camera) {
     s.view->set_camera(*s.pending_camera);
@@ -289,6 +307,13 @@ void draw_scene_panel(PanelContext& ctx) {
   draw_ground_truth_gizmo(ctx, s.view->camera());
   if (s.layers.hypothesis && s.layers.surface.mesh && s.surfaces->has_hypothesis())
     draw_residual_legend(corner, avail, s.layers.surface.residual_range_mm);
+  if (s.detail.reduced) {  // say so: the full cloud comes back when the run ends or the view stops following
+    char note[96];
+    std::snprintf(note, sizeof(note), "streaming: 1 in %zu older contacts drawn", s.detail.older_stride);
+    const ImVec2 size = ImGui::CalcTextSize(note);
+    ImGui::GetWindowDrawList()->AddText(ImVec2(corner.x + avail.x - size.x - 8, corner.y + 8),
+                                        IM_COL32(220, 220, 220, 255), note);
+  }
   if (!s.surfaces->status().empty() && ImGui::IsItemHovered())
     ImGui::SetTooltip("%s", s.surfaces->status().c_str());
   if (!ctx.model.current()) {

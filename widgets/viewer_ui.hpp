@@ -23,6 +23,10 @@ struct ExportChoice {
 struct ViewerUi {
   float scale = 1.0f;     // 1, 2, 4: fonts, paddings and point sizes are multiplied by it
   bool headless = false;  // OSMesa / EGL: fixed layout every frame, no ini file (unless persisted_layout)
+  // The interactive viewer: while a run streams into a 3-D Scene that follows the newest step, the older
+  // contacts are drawn with a point budget (widgets/scene_detail.hpp). Off (renders, figures, exports):
+  // every frame draws the full cloud.
+  bool progressive_scene = false;
   // Headless with a layout file (render --layout FILE): windows placed, moved and resized as in the GUI,
   // the file read at the start and written at the end (tests of Reset layout).
   bool persisted_layout = false;
