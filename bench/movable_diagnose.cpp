@@ -1,4 +1,5 @@
-// Diagnosis of bricpsf-movable on recorded movable sessions (docs/accuracy.md, "Session 5: movable").
+// Diagnosis of bricpsf-movable on recorded movable sessions (docs/accuracy.md, "Session 5: movable",
+// "Session 7: movable": the run part's per-run codes).
 // Figures only; nothing is timed or asserted. Per session and step:
 //   facts   the step's contact points, validity, the true object motion since the last step, and how
 //           well PC_new fits the object at the recorded true pose of this step and of the step before
@@ -14,7 +15,8 @@
 //           object, and of the true object within 1 cm ADD-S / §11 of the true pose.
 //
 //   bench_movable_diagnose --db DB [--part facts,oracle,run,ransac] [--set name=value]...
-//       [--motion icp|map] [--sigma-point M] [--iterations N] [--icp-factor F] SESSION...
+//       [--motion icp|map] [--sigma-point M] [--iterations N] [--icp-factor F] [--steps N] SESSION...
+// (--steps N: only each session's first N steps.)
 // (--motion, --sigma-point, --iterations, --icp-factor: the oracle's motion estimate only.)
 
 #include <algorithm>
@@ -60,6 +62,7 @@ struct Args {
   std::string motion = "icp";  // oracle: "icp" (point-to-point, the thesis) or "map" (motion_icp.hpp)
   double sigma_point = 0.003;  // oracle, --motion map: MotionIcpParams::sigma_point
   int iterations = 20;         // oracle: ICP iterations
+  int max_steps = -1;          // > 0: only the first max_steps steps of each session
   std::vector<std::string> sessions;
 };
 
@@ -81,6 +84,8 @@ Args parse(int argc, char** argv) {
       a.sigma_point = std::stod(argv[++i]);
     } else if (s == "--iterations" && i + 1 < argc) {
       a.iterations = std::stoi(argv[++i]);
+    } else if (s == "--steps" && i + 1 < argc) {
+      a.max_steps = std::stoi(argv[++i]);
     } else if (s == "--icp-factor" && i + 1 < argc) {
       a.icp_factor = std::stod(argv[++i]);
     } else if (s.rfind("--", 0) == 0) {
@@ -439,6 +444,8 @@ int main(int argc, char** argv) {
   const mapping::MappingParams mp = engine::mapping_params_for(args.params);
   for (const std::string& path : args.sessions) {
     Session s{bench::load_truth_session(path, *db, kTool), {}};
+    if (args.max_steps > 0 && s.ts.session.steps.size() > static_cast<std::size_t>(args.max_steps))
+      s.ts.session.steps.resize(static_cast<std::size_t>(args.max_steps));
     for (const session::Step& st : s.ts.session.steps)
       s.pc_new.push_back(st.valid ? mapping::step_contact_points(st, s.ts.session.sensors, mp)
                                   : geometry::Cloud{});
