@@ -390,7 +390,6 @@ void Engine::run(const Job& job) {
     input.new_points = &new_points;
     input.normals = &maps.cumulative_normals;    // pad normals (params.tactile_normals)
     input.boundary = &maps.cumulative_boundary;  // patch borders (params.patch_border_mask)
-    input.acquired_step = &maps.acquired_step;   // step of each point (params.triplet_same_step)
     input.features = &maps.cumulative_features;  // Eq 9.1 (params.tactile_image_features)
     input.new_point_features = &maps.step_features;
     const auto t1 = std::chrono::steady_clock::now();

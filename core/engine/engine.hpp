@@ -149,8 +149,7 @@ struct RunSummary {
 // method's d_outlier_movable and its own ICP iteration cap, per-object Batch RANSAC candidate buckets.
 // r5: the movable method's MAP motion estimate (sigma_point_movable, motion_icp.hpp). r6: the movable
 // method's new hypotheses at most max_fresh_per_object_movable per object (a new parameter: every hash).
-// r7: Batch RANSAC's triplet_same_step (a new parameter, off: every hash).
-inline constexpr const char* kResultsRevision = "r7";
+inline constexpr const char* kResultsRevision = "r6";
 
 // The revision stored with a run: kResultsRevision, "+" the extension's revision when there is one.
 [[nodiscard]] std::string results_revision(const MethodExtension* extension);

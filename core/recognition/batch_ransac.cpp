@@ -118,7 +118,7 @@ class ThreadBounds {
 // The geometric registrations' inputs (geometric_registrations > 0): every first candidate and the
 // input normals (one per contact point).
 struct GeometricSearch {
-  int count = 0;                                // registrations per triplet drawn by geometry (<= R)
+  int count = 0;  // registrations per triplet drawn by geometry (<= R)
   std::shared_ptr<const GeometricIndex> index;  // shared_geometric_index: kept across steps
   const std::vector<Eigen::Vector3d>* normals = nullptr;
 };
@@ -319,9 +319,8 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
   const auto size_ok = [&](std::size_t n) { return n == n_points; };
   if ((input.normals != nullptr && !size_ok(input.normals->size())) ||
       (input.features != nullptr && !size_ok(input.features->size())) ||
-      (input.boundary != nullptr && !size_ok(input.boundary->size())) ||
-      (input.point_step != nullptr && !size_ok(input.point_step->size()))) {
-    st.message = "normals, features, boundary and point steps must have one entry per contact point";
+      (input.boundary != nullptr && !size_ok(input.boundary->size()))) {
+    st.message = "normals, features and boundary must have one entry per contact point";
     return finish();
   }
 
@@ -345,18 +344,12 @@ std::vector<Hypothesis> batch_ransac(const BatchRansacInput& input, const databa
   }
   st.eligible_points = static_cast<int>(eligible.size());
 
-  // Step 1: triplet sampling, one seeded stream per triplet (triplet_same_step: within one step's points).
+  // Step 1: triplet sampling, one seeded stream per triplet.
   const int N = params.num_triplets;
   std::vector<TripletJob> jobs;
-  std::optional<StepGroups> step_groups;
-  if (params.triplet_same_step && input.point_step != nullptr)
-    step_groups.emplace(eligible, *input.point_step);
   for (int i = 0; i < N; ++i) {
     Rng rng(derive_seed(seed, kTripletPurpose, static_cast<std::uint64_t>(i)));
-    std::optional<Triplet> t =
-        step_groups ? sample_triplet_same_step(cloud, eligible, *step_groups, params.triplet_min_dist, rng)
-                    : sample_triplet(cloud, eligible, params.triplet_min_dist, rng);
-    if (t) jobs.push_back({*t, {}});
+    if (auto t = sample_triplet(cloud, eligible, params.triplet_min_dist, rng)) jobs.push_back({*t, {}});
   }
   st.triplets_sampled = static_cast<int>(jobs.size());
   if (jobs.empty()) {

@@ -59,9 +59,6 @@ struct BatchRansacInput {
   // Patch-boundary mask (one per contact point; non-zero: on a patch boundary, never a triplet member,
   // §4.3). nullptr: no mask. Points with a zero normal are never triplet members either.
   const std::vector<std::uint8_t>* boundary = nullptr;
-  // The exploration step that measured each contact point (mapping::StepMaps::acquired_step). With
-  // params.triplet_same_step a triplet's three points come from one step; nullptr (or another size): any.
-  const std::vector<int>* point_step = nullptr;
   // The evaluation of every registration (hypothesis_ops.hpp); nullptr: field_ops().
   const HypothesisOps* ops = nullptr;
   // > 0: return only the best `keep` hypotheses (the methods keep at most np); an evaluation that

@@ -97,8 +97,6 @@ void set_tactile_inputs(BatchRansacInput& ransac, const StepInput& input, const 
     ransac.normals = input.normals;
   if (params.patch_border_mask && input.boundary != nullptr && input.boundary->size() == n)
     ransac.boundary = input.boundary;
-  if (params.triplet_same_step && input.acquired_step != nullptr && input.acquired_step->size() == n)
-    ransac.point_step = input.acquired_step;
   if (params.tactile_image_features && input.features != nullptr && input.features->size() == n)
     ransac.features = input.features;  // §9.1: Eq 9.1 fused Tactile-Image FPFH instead of PC_cum's
 }

@@ -48,9 +48,6 @@ constexpr ParamDescriptor kTable[] = {
    "triplet points are pairwise farther apart than this"},
   {"triplet_dist_tol", &P::triplet_dist_tol, "m", 0.0, 0.1, true, "§4.3",
    "candidate pairwise distances must match the triplet's within this"},
-  {"triplet_same_step", &P::triplet_same_step, "bool", 0.0, 1.0, false, "§4.3",
-   "a triplet's three points are measured at one exploration step, so their pairwise distances carry no EEF "
-   "error between steps (1 cm per axis underwater; off: any points of PC_cum, the thesis; docs/accuracy.md)"},
   {"num_triplets", &P::num_triplets, "count", 1.0, 100000.0, false, "§4.3",
    "N: triplets sampled per Batch RANSAC run"},
   {"registrations_per_triplet", &P::registrations_per_triplet, "count", 1.0, 1000000.0, false, "§4.3",

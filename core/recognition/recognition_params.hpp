@@ -32,8 +32,6 @@ struct RecognitionParams {
   // §4 Batch RANSAC
   double triplet_min_dist = 0.02;       // m: triplet points pairwise farther than this (not in the thesis)
   double triplet_dist_tol = 0.005;      // m: candidate pairwise distances match the input's within this
-  bool triplet_same_step = false;       // a triplet's three points come from one exploration step, so they
-                                        // share its EEF error (the thesis: any points of PC_cum; not in it)
   int num_triplets = 15;                // N: triplets per Batch RANSAC run
   int registrations_per_triplet = 200;  // R: registrations per triplet (N*R hypotheses)
   int pruning_neighbours = 3000;        // W: nearest database features kept per triplet feature

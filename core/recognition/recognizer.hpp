@@ -56,9 +56,6 @@ struct StepInput {
   // params.patch_border_mask). nullptr or a size other than contact_cloud's: not used.
   const std::vector<Eigen::Vector3d>* normals = nullptr;
   const std::vector<std::uint8_t>* boundary = nullptr;
-  // Per point of contact_cloud (optional): the step that measured it (StepMaps::acquired_step; used when
-  // params.triplet_same_step). nullptr or another size: not used.
-  const std::vector<int>* acquired_step = nullptr;
   // Tactile-Image features (§9.1, used when params.tactile_image_features; mapping::StepMaps): per point
   // of contact_cloud the Eq 9.1 running mean, per point of new_points its image's FPFH (all-zero:
   // seen only by border sensels, never a triplet member). nullptr or another size: not used.
