@@ -210,7 +210,9 @@ TEST(GeometricTriples, ZeroGeometricRegistrationsIsTheFpfhSearch) {
   const Cloud input =
       test_support::transformed(test_support::object_cloud(db, "mug"), test_support::random_pose(8));
   const Cloud free;
-  RecognitionParams a = test_support::fast_params(), b = a;
+  RecognitionParams a = test_support::fast_params();
+  a.geometric_registrations = 0;  // the default is 25
+  RecognitionParams b = a;
   b.pair_normal_tolerance = 0.1;
   const auto ha = batch_ransac({input, free}, db, a, 5), hb = batch_ransac({input, free}, db, b, 5);
   ASSERT_EQ(ha.size(), hb.size());
