@@ -62,6 +62,10 @@ int steps_until_blocks_lead(double d_outlier_movable, std::uint64_t seed) {
   const Cloud mug = object_cloud(db, "mug", 0.003), block_shape = object_cloud(db, "blocks", 0.003);
   RecognitionParams params = movable_params();
   params.d_outlier_movable = d_outlier_movable;
+  // The thesis's proposals (no limit per object): the first states then hold mug hypotheses only. With
+  // max_fresh_per_object_movable's 3 per object, blocks hypotheses enter the first state too and lead
+  // at either scale (that limit's own test: BricpsfMovable.NewHypothesesAtMostMaxFreshPerObject).
+  params.max_fresh_per_object_movable = 0;
   auto r = make_recognizer(Method::bricpsf_movable, db, params, seed);
   std::mt19937_64 rng(seed);
   Pose T_mug = random_pose(seed + 1), T_blocks = random_pose(seed + 2);
