@@ -246,10 +246,14 @@ TEST_F(CliPartsRunTest, RunMethodPartsStoresItsResultsAndAReRunReadsThem) {
   EXPECT_NE(back.err.find("results: cached in"), std::string::npos) << back.err;
 }
 
-TEST_F(CliPartsRunTest, MethodPartsIsRefusedWhereItDoesNotRun) {
-  const CommandRun r = run("eval --db " + db() + " --method parts " + session());
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE((r.output + r.err).find("parts"), std::string::npos) << r.output << r.err;
+TEST_F(CliPartsRunTest, EvalRunsMethodPartsToo) {
+  // Refused before session 7; eval --method parts now runs (tests/cli/test_cli_eval_parts.cpp).
+  const CommandRun r =
+      run("eval --db " + db() + " --method parts " + session() + " --json" + std::string(kLight));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["method"].get<std::string>(), "parts");
+  EXPECT_TRUE(j["per_step"][0].contains("part_recognition_rate"));
 }
 
 }  // namespace
