@@ -20,30 +20,28 @@ std::string part_params_json(const PartBuildParams& p) {
   return j.dump();
 }
 
+namespace {
+
+// A boolean parts parameter: 0, 1, true or false.
+Status set_bool(bool& field, const std::string& name, const std::string& value) {
+  if (value == "1" || value == "true") {
+    field = true;
+  } else if (value == "0" || value == "false") {
+    field = false;
+  } else {
+    return make_error("", "parameter '" + name + "'", "expected 0, 1, true or false, got '" + value + "'");
+  }
+  return ok_status();
+}
+
+}  // namespace
+
 Status set_parts_param(PartsParams& params, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos) return make_error("", "", "'" + assignment + "': expected name=value");
   const std::string name = assignment.substr(0, eq), value = assignment.substr(eq + 1);
-  if (name == "part_feature_pruning") {
-    if (value == "1" || value == "true") {
-      params.search.feature_pruning = true;
-    } else if (value == "0" || value == "false") {
-      params.search.feature_pruning = false;
-    } else {
-      return make_error("", "parameter '" + name + "'", "expected 0, 1, true or false, got '" + value + "'");
-    }
-    return ok_status();
-  }
-  if (name == "part_distinct_first") {
-    if (value == "1" || value == "true") {
-      params.fitting.distinct_parts_first = true;
-    } else if (value == "0" || value == "false") {
-      params.fitting.distinct_parts_first = false;
-    } else {
-      return make_error("", "parameter '" + name + "'", "expected 0, 1, true or false, got '" + value + "'");
-    }
-    return ok_status();
-  }
+  if (name == "part_feature_pruning") return set_bool(params.search.feature_pruning, name, value);
+  if (name == "part_distinct_first") return set_bool(params.fitting.distinct_parts_first, name, value);
   if (name == "part_normal_tolerance") {
     double v = 0.0;
     try {
