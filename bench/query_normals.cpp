@@ -26,6 +26,7 @@
 #include "core/features/fpfh.hpp"
 #include "core/mapping/session_mapper.hpp"
 #include "core/recognition/batch_ransac.hpp"
+#include "core/recognition/mapping_params_for.hpp"
 #include "core/recognition/recognition_params.hpp"
 #include "core/session/session_store.hpp"
 
@@ -89,12 +90,7 @@ int main(int argc, char** argv) {
   auto db = database::load_database(args.db);
   if (!db) bench::die(kTool, db.error().message);
   const recognition::RecognitionParams params;
-  mapping::MappingParams mp;
-  mp.voxel_leaf = params.voxel_leaf;
-  mp.s_objmax = params.s_objmax;
-  mp.res_free = params.res_free;
-  mp.contact_threshold = params.contact_threshold;
-  mp.sigma_sensel = params.sigma_sensel;
+  mapping::MappingParams mp = recognition::mapping_params_for(params);
   if (sigma >= 0.0) mp.sigma_sensel = sigma;
   std::printf("%-34s %5s %5s | %-28s | %-28s | %-20s\n", "session", "pts", "inter",
               "pca-centroid: deg same corr", "pad: deg same corr (int)", "true: corr (int)");

@@ -28,6 +28,7 @@
 #include "core/geometry/kd_tree.hpp"
 #include "core/mapping/session_mapper.hpp"
 #include "core/recognition/batch_ransac.hpp"
+#include "core/recognition/mapping_params_for.hpp"
 #include "core/recognition/recognition_params.hpp"
 #include "core/session/session_store.hpp"
 
@@ -73,17 +74,6 @@ double symmetric_error(const database::DatabaseObject& o, const geometry::Pose& 
   return n > 0 ? sum / n : 1e9;
 }
 
-mapping::MappingParams mapping_params(const recognition::RecognitionParams& p) {
-  mapping::MappingParams mp;
-  mp.voxel_leaf = p.voxel_leaf;
-  mp.s_objmax = p.s_objmax;
-  mp.res_free = p.res_free;
-  mp.contact_threshold = p.contact_threshold;
-  mp.sigma_sensel = p.sigma_sensel;
-  mp.feature_radius = p.feature_radius;
-  return mp;
-}
-
 int points_report(const database::Database& db, const std::vector<std::string>& sessions,
                   const std::vector<int>& steps) {
   const recognition::RecognitionParams params;
@@ -98,7 +88,7 @@ int points_report(const database::Database& db, const std::vector<std::string>& 
     const bench::TruthSession ts = bench::load_truth_session(path, db, kTool);
     const int last = ts.last_step(last_wanted);
     const std::vector<mapping::StepMaps> maps =
-        mapping::map_session(ts.session, mapping_params(params), last);
+        mapping::map_session(ts.session, recognition::mapping_params_for(params), last);
     for (const int step : steps) {
       if (step > last) continue;
       const mapping::StepMaps& m = maps[static_cast<std::size_t>(step)];
@@ -200,7 +190,7 @@ int main(int argc, char** argv) {
               "step");
   for (const std::string& path : sessions) {
     const bench::TruthSession ts = bench::load_truth_session(path, *db, kTool);
-    const mapping::MappingParams mp = mapping_params(variants.front().params);
+    const mapping::MappingParams mp = recognition::mapping_params_for(variants.front().params);
     const int last = ts.last_step(last_wanted);
     const std::vector<mapping::StepMaps> maps = mapping::map_session(ts.session, mp, last);
     const database::DatabaseObject& obj = db->objects[static_cast<std::size_t>(ts.object)];

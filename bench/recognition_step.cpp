@@ -52,6 +52,7 @@
 #include "core/database/database_build.hpp"
 #include "core/mapping/session_mapper.hpp"
 #include "core/recognition/hypothesis_ops.hpp"
+#include "core/recognition/mapping_params_for.hpp"
 #include "core/recognition/recognizer.hpp"
 #include "core/recording/recorder.hpp"
 #include "core/session/session_store.hpp"
@@ -543,15 +544,7 @@ int main(int argc, char** argv) {
       recognition::params_hash(params).c_str());
 
   // The maps of every step (mapping is the same code on both sides and is timed per step).
-  mapping::SessionMapper mapper(session->sensors, [&] {
-    mapping::MappingParams m;
-    m.voxel_leaf = params.voxel_leaf;
-    m.s_objmax = params.s_objmax;
-    m.res_free = params.res_free;
-    m.contact_threshold = params.contact_threshold;
-    m.sigma_sensel = params.sigma_sensel;
-    return m;
-  }());
+  mapping::SessionMapper mapper(session->sensors, recognition::mapping_params_for(params));
   std::vector<mapping::StepMaps> maps;
   for (const session::Step& s : session->steps) maps.push_back(mapper.add(s));
 

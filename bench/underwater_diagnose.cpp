@@ -30,6 +30,7 @@
 #include "core/geometry/kd_tree.hpp"
 #include "core/mapping/session_mapper.hpp"
 #include "core/mapping/step_contacts.hpp"
+#include "core/recognition/mapping_params_for.hpp"
 #include "core/recognition/recognition_params.hpp"
 #include "core/session/session_store.hpp"
 
@@ -90,17 +91,6 @@ int rewrite(const std::string& out_dir, double scale, const std::vector<std::str
   return 0;
 }
 
-mapping::MappingParams mapping_params(const recognition::RecognitionParams& p) {
-  mapping::MappingParams mp;
-  mp.voxel_leaf = p.voxel_leaf;
-  mp.s_objmax = p.s_objmax;
-  mp.res_free = p.res_free;
-  mp.contact_threshold = p.contact_threshold;
-  mp.sigma_sensel = p.sigma_sensel;
-  mp.feature_radius = p.feature_radius;
-  return mp;
-}
-
 // Mean distance of `cloud` (world), taken into the object frame by T_object_world, to the object's fine
 // surface.
 double mean_surface_distance(const database::DatabaseObject& o, const geometry::Pose& T_object_world,
@@ -127,7 +117,7 @@ double widest_triplet(const geometry::Cloud& pts) {
 int facts(const database::Database& db, const std::vector<std::string>& paths,
           const std::vector<int>& steps) {
   const recognition::RecognitionParams params;
-  const mapping::MappingParams mp = mapping_params(params);
+  const mapping::MappingParams mp = recognition::mapping_params_for(params);
   const int last_wanted = *std::max_element(steps.begin(), steps.end());
   std::printf("%-18s %4s | %5s %6s | %5s %7s %7s | %6s %6s %6s | %6s %6s\n", "object", "step", "pts/s",
               "eef mm", "cum", "d rec", "d true", "trip", "1img", "dist ok", "corr", "corrT");

@@ -26,7 +26,8 @@
 // before session 7), for an A/B in the same window. The first frame after the re-run (the full cloud
 // again) is printed beside.
 // Usage: bench_viewer_frame [OBJECT] [--full-quality] [--play N] (default hex_nut; an asset name from
-// assets/manifest.json; --play N: only play the cached steps N times, printing wall and CPU time, for perf)
+// assets/manifest.json; --play N: only play the cached steps N times, printing wall and CPU time, for perf;
+// --idle N: only draw N frames of the last step with nothing changed, the same figures)
 
 #include <GL/glew.h>  // glFinish (GL/osmesa.h stays in osmesa_context.cpp)
 #include <imgui.h>
@@ -278,12 +279,15 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // figures show as they come (runs are long under load)
   std::string object = "hex_nut";
   int play_only = 0;
+  int idle_only = 0;          // --idle N: only draw N idle frames (engine idle, last step), for perf
   bool full_quality = false;  // --full-quality: no point budget while streaming (the viewer before session 7)
                               // // --play N: only play the cached steps N times (for perf), then exit
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--play" && i + 1 < argc)
       play_only = std::atoi(argv[++i]);
+    else if (a == "--idle" && i + 1 < argc)
+      idle_only = std::atoi(argv[++i]);
     else if (a == "--full-quality")
       full_quality = true;
     else
@@ -330,18 +334,20 @@ int main(int argc, char** argv) {
     std::printf("step %d: %zu contact points (cumulative), %zu free-space points shown; full run %.1f s\n",
                 last, snap->cumulative_cloud.size(), snap->free_space_cloud.size(), run_s);
 
-    if (play_only > 0) {  // perf: only new-step frames (cached results, a new step every frame)
+    if (play_only > 0 || idle_only > 0) {  // perf: only new-step frames (--play) or idle frames (--idle)
       std::vector<double> t, cpu;
-      for (int r = 0; r < play_only; ++r)
-        for (int k = 0; k <= last; ++k) {
-          warm->model.set_step(k);
-          timespec c0{}, c1{};
-          clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
-          t.push_back(warm->frame());
-          clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
-          cpu.push_back(1e3 * (c1.tv_sec - c0.tv_sec) + 1e-6 * (c1.tv_nsec - c0.tv_nsec));
-        }
-      print_times("engine idle, a new step every frame (layers rebuilt)", t);
+      const int frames = play_only > 0 ? play_only * (last + 1) : idle_only;
+      for (int f = 0; f < frames; ++f) {
+        if (play_only > 0) warm->model.set_step(f % (last + 1));
+        timespec c0{}, c1{};
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+        t.push_back(warm->frame());
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+        cpu.push_back(1e3 * (c1.tv_sec - c0.tv_sec) + 1e-6 * (c1.tv_nsec - c0.tv_nsec));
+      }
+      print_times(play_only > 0 ? "engine idle, a new step every frame (layers rebuilt)"
+                                : "engine idle, last step (nothing rebuilt)",
+                  t);
       print_times("  CPU time of those frames (all threads)", cpu);
       warm.reset();
       widgets::shutdown_gl_renderer();

@@ -77,18 +77,6 @@ std::string results_revision(const MethodExtension* extension) {
                               : std::string(kResultsRevision) + "+" + extension->revision();
 }
 
-mapping::MappingParams mapping_params_for(const recognition::RecognitionParams& params) {
-  mapping::MappingParams m;
-  m.voxel_leaf = params.voxel_leaf;
-  m.s_objmax = params.s_objmax;
-  m.res_free = params.res_free;
-  m.contact_threshold = params.contact_threshold;
-  m.sigma_sensel = params.sigma_sensel;
-  m.tactile_image_features = params.tactile_image_features;  // §9.1 (Eq 9.1)
-  m.feature_radius = params.feature_radius;
-  return m;
-}
-
 recognition::Method default_method(const session::SessionMetadata& metadata) {
   return metadata.movable ? recognition::Method::bricpsf_movable : recognition::Method::bricpsf;
 }

@@ -32,6 +32,7 @@
 #include "core/engine/worker_priority.hpp"
 #include "core/geometry/kd_tree.hpp"
 #include "core/mapping/mapping_params.hpp"
+#include "core/recognition/mapping_params_for.hpp"
 #include "core/recognition/recognition_params.hpp"
 #include "core/recognition/recognizer.hpp"
 #include "core/session/session_types.hpp"
@@ -149,13 +150,15 @@ struct RunSummary {
 // method's d_outlier_movable and its own ICP iteration cap, per-object Batch RANSAC candidate buckets.
 // r5: the movable method's MAP motion estimate (sigma_point_movable, motion_icp.hpp). r6: the movable
 // method's new hypotheses at most max_fresh_per_object_movable per object (a new parameter: every hash).
-inline constexpr const char* kResultsRevision = "r6";
+// r7: geometric_registrations 25 by default (was 0) and geometric_registrations_movable (0), the bounded
+// ICP nearest-point search (same pairs; a new parameter: every hash).
+inline constexpr const char* kResultsRevision = "r7";
 
 // The revision stored with a run: kResultsRevision, "+" the extension's revision when there is one.
 [[nodiscard]] std::string results_revision(const MethodExtension* extension);
 
-// RecognitionParams -> the mapper's parameters (the fusion and free-space names they share).
-[[nodiscard]] mapping::MappingParams mapping_params_for(const recognition::RecognitionParams& params);
+// RecognitionParams -> the mapper's parameters (core/recognition/mapping_params_for.hpp).
+using recognition::mapping_params_for;
 
 // bricpsf, or bricpsf-movable for sessions recorded with a movable object.
 [[nodiscard]] recognition::Method default_method(const session::SessionMetadata& metadata);

@@ -133,6 +133,28 @@ Neighbour KdTree::nearest(const Vec3& query, int hint) const {
   return {static_cast<int>(result.index()), std::sqrt(result.worstDist())};
 }
 
+Neighbour KdTree::nearest_within(const Vec3& query, double max_distance, int hint) const {
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  const Neighbour none{-1, std::numeric_limits<double>::infinity()};
+  if (!impl_ || !impl_->tree || !(max_distance >= 0.0)) return none;
+  // nanoflann adds a point only when strictly nearer than the bound: widen max^2 by a relative 1e-9 so
+  // a point at exactly max_distance is found; the distance test below still decides.
+  double bound_sq = max_distance * max_distance * (1.0 + 1e-9);
+  std::size_t seed = kNone;
+  if (hint >= 0 && static_cast<std::size_t>(hint) < impl_->points.size()) {
+    const double d = (impl_->points[static_cast<std::size_t>(hint)] - query).squaredNorm();
+    if (d < bound_sq) {
+      seed = static_cast<std::size_t>(hint);
+      bound_sq = d;
+    }
+  }
+  SeededNearest result(seed, bound_sq);
+  find(*impl_->tree, result, query);
+  if (result.index() == kNone) return none;
+  const double distance = std::sqrt(result.worstDist());
+  return distance <= max_distance ? Neighbour{static_cast<int>(result.index()), distance} : none;
+}
+
 std::vector<Neighbour> KdTree::k_nearest(const Vec3& query, int k) const {
   if (!impl_ || !impl_->tree || k <= 0) return {};
   const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(k), impl_->points.size());

@@ -35,6 +35,11 @@ class KdTree {
   // distance is the same as nearest()'s; among equidistant points the hint wins. An out-of-range
   // hint falls back to nearest().
   [[nodiscard]] Neighbour nearest(const Vec3& query, int hint) const;
+  // The nearest point if its distance is <= max_distance, else {-1, +infinity}: the bound prunes the
+  // search from the start, so a query far from the cloud visits almost nothing (ICP drops such pairs
+  // anyway). The hint (any index, or -1) seeds the search when it is within the bound; among
+  // equidistant points the hint wins.
+  [[nodiscard]] Neighbour nearest_within(const Vec3& query, double max_distance, int hint = -1) const;
   // min(k, size()) nearest points sorted by distance; empty for k <= 0 or an empty tree.
   [[nodiscard]] std::vector<Neighbour> k_nearest(const Vec3& query, int k) const;
   // All points with distance <= radius, sorted by distance; empty for radius < 0 or an empty tree.

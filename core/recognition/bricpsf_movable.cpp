@@ -44,6 +44,12 @@
 // object was in the state at 3 of 8 first steps (bench_movable_diagnose --part run, 12 + 12 sessions;
 // docs/accuracy.md "Session 7: movable"). With at most 3 per object, >= 34 objects enter the first
 // state and >= 7 each later step; the true object's map then competes at equal penalty_pts.
+// **Decision** (geometric candidates; project choice): the movable method's Batch RANSAC reads
+// geometric_registrations_movable (0), not the static methods' geometric_registrations (25). With 25 the
+// movable end-to-end floor failed (tests/recognition/test_bricpsf_movable_ranking.cpp: mug seed 43 ended
+// 63 mm off). Why is not measured yet (a guess: one step's patch admits geometric candidates that fit
+// wrong poses as well as the true one, and Eq 5.6 then protects them); `--set
+// geometric_registrations_movable=G` tries it.
 // Near-identical evolved hypotheses keep only the oldest, as in bricpsf (hypothesis_state.hpp).
 // A step with no more than min_valid_points new points, or StepInput::valid false, keeps the state
 // (the object is taken as not moved); its history records the step unchanged.
@@ -67,6 +73,7 @@ class BricpsfMovable final : public Recognizer {
     ransac_params_.use_free_space = false;  // §5.5: free space is not used
     ransac_params_.num_triplets = params.num_triplets_movable;
     ransac_params_.d_outlier = params.d_outlier_movable;  // Eq 5.5's wt_cont scale (Decision above)
+    ransac_params_.geometric_registrations = params.geometric_registrations_movable;  // Decision above
     eval_ = evaluation_params(ransac_params_);
     icp_ = movable_icp_params(params);
     motion_icp_ = motion_icp_params(params, icp_);

@@ -24,9 +24,12 @@ void match(std::span<const geometry::Vec3> source_world, const geometry::KdTree&
   const geometry::Cloud& pts = tree.points();
   for (std::size_t i = 0; i < source_world.size(); ++i) {
     const geometry::Vec3 q = T_object_world * source_world[i];
-    const geometry::Neighbour nb = hints[i] >= 0 ? tree.nearest(q, hints[i]) : tree.nearest(q);
+    // Bounded by max_distance: a pair beyond it is dropped, so its search is not run to the end (a
+    // wrong hypothesis's far points made unbounded queries visit most of the tree). The hint is kept
+    // for a point with nothing within the bound.
+    const geometry::Neighbour nb = tree.nearest_within(q, max_distance, hints[i]);
+    if (nb.index < 0) continue;
     hints[i] = nb.index;
-    if (nb.index < 0 || nb.distance > max_distance) continue;
     pairs.source.push_back(q);
     pairs.target.push_back(pts[static_cast<std::size_t>(nb.index)]);
     pairs.sum_sq += nb.distance * nb.distance;

@@ -53,10 +53,11 @@ IcpResult align_motion_icp(std::span<const geometry::Vec3> source_world, const g
     int pairs = 0;
     for (std::size_t i = 0; i < s0.size(); ++i) {
       const geometry::Vec3 s = E * s0[i];
+      // Bounded search (see icp.cpp's match): a pair beyond the distance is dropped anyway.
       const geometry::Neighbour nb =
-          hints[i] >= 0 ? object_tree.nearest(s, hints[i]) : object_tree.nearest(s);
+          object_tree.nearest_within(s, params.max_correspondence_distance, hints[i]);
+      if (nb.index < 0) continue;
       hints[i] = nb.index;
-      if (nb.index < 0 || nb.distance > params.max_correspondence_distance) continue;
       const auto k = static_cast<std::size_t>(nb.index);
       const Eigen::Vector3d& n = object_normals[k];
       const double r = n.dot(s - model[k]);  // point-to-plane residual

@@ -117,6 +117,10 @@ constexpr ParamDescriptor kTable[] = {
    "at most this many of the movable method's Batch RANSAC hypotheses per object and step, the first step's "
    "np included, so that near-copies of a few objects do not fill the state that Eq 5.6 then protects (0: no "
    "limit, the thesis; not in it)"},
+  {"geometric_registrations_movable", &P::geometric_registrations_movable, "count", 0.0, 1000000.0, false,
+   "§5.5",
+   "geometric_registrations of the movable method's Batch RANSAC (0: all FPFH-pruned, the thesis; not in "
+   "it)"},
 };
 // clang-format on
 

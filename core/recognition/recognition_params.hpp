@@ -39,9 +39,9 @@ struct RecognitionParams {
   int registration_candidates = 0;      // M: candidate registrations drawn per triplet, the R best on a
                                         // prescreen subsample are kept (<= R: R draws, the thesis; not in it)
   int prescreen_points = 32;            // contact points of that prescreen subsample (not in the thesis)
-  int geometric_registrations = 0;  // of the R registrations per triplet, this many from candidates chosen
-                                    // by geometry, every coarse point a first candidate (the rest FPFH-
-                                    // pruned; 0: the thesis; not in it; geometric_triples.hpp)
+  int geometric_registrations = 25;  // of the R registrations per triplet, this many from candidates chosen
+                                     // by geometry, every coarse point a first candidate (the rest FPFH-
+                                     // pruned; 0: the thesis; not in it; geometric_triples.hpp)
   double pair_normal_tolerance = 0.35;  // rad: the geometric candidates' normal point-pair angles must match
                                         // the input's within this (20 deg, as the parts' search; not in it)
   // §5 Evaluation with free space
@@ -78,6 +78,8 @@ struct RecognitionParams {
   int max_fresh_per_object_movable = 3;  // at most this many of the movable method's Batch RANSAC
                                          // hypotheses per object and step (the first step's np included;
                                          // 0: no limit, the thesis; not in it; bricpsf_movable.cpp)
+  int geometric_registrations_movable = 0;  // geometric_registrations of the movable method's Batch RANSAC
+                                            // (0: all FPFH-pruned, the thesis; not in it; docs/accuracy.md)
 };
 
 // One row of the descriptor table.

@@ -86,6 +86,39 @@ TEST(KdTree, SeededNearestIsExact) {
   EXPECT_EQ(KdTree().nearest(Vec3::Zero(), 0).index, -1);
 }
 
+TEST(KdTree, NearestWithinIsTheExactNearestOrNothing) {
+  const Cloud cloud = random_cloud(5000, 13);
+  const KdTree tree(cloud);
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);  // inside, near and far from the cloud
+  std::uniform_int_distribution<int> any(-1, 5999);     // no hint, hints in range, out of range
+  int found = 0, none = 0;
+  for (int q = 0; q < 2000; ++q) {
+    const Vec3 query(u(rng), u(rng), u(rng));
+    const double max_distance = 0.03;
+    const Neighbour exact = brute_sorted(cloud, query)[0];
+    const Neighbour got = tree.nearest_within(query, max_distance, any(rng));
+    if (exact.distance <= max_distance) {
+      ++found;
+      EXPECT_EQ(got.index, exact.index);
+      EXPECT_NEAR(got.distance, exact.distance, 1e-12);
+    } else {
+      ++none;
+      EXPECT_EQ(got.index, -1);
+      EXPECT_TRUE(std::isinf(got.distance));
+    }
+  }
+  EXPECT_GT(found, 100);  // both branches exercised
+  EXPECT_GT(none, 100);
+  // A point at exactly the bound is within it.
+  const KdTree two(Cloud{Vec3(0, 0, 0), Vec3(0.5, 0, 0)});
+  EXPECT_EQ(two.nearest_within(Vec3(0.25, 0, 0.0), 0.25).index >= 0, true);
+  EXPECT_EQ(two.nearest_within(Vec3(0.1, 0, 0), 0.05).index, -1);
+  EXPECT_EQ(two.nearest_within(Vec3(0.1, 0, 0), 0.2, 1).index, 0);  // a hint beyond the bound is ignored
+  EXPECT_EQ(KdTree().nearest_within(Vec3::Zero(), 1.0).index, -1);
+  EXPECT_EQ(two.nearest_within(Vec3::Zero(), -1.0).index, -1);
+}
+
 TEST(KdTree, EmptyTree) {
   const KdTree tree;
   EXPECT_TRUE(tree.empty());
