@@ -31,6 +31,9 @@ const std::vector<FlagSpec> kRecordFlags = {
     {"out", true, "FILE: the session file to write (required)"},
     {"force", false, "overwrite an existing output file"},
     {"db", true, "DB: edge-following: the part recogniser (DB built with --parts) steers the exploration"},
+    {"edge-max-rise", true,
+     "X: edge-following: do not follow edges whose compression rises inward by more than X (contact "
+     "peripheries on curved surfaces; default 1 = follow every edge)"},
     {"quiet", false, "no progress lines"},
     {"help", false, "this text"},
 };
@@ -39,7 +42,7 @@ constexpr const char* kSynopsis =
     "haptoscope record (--mesh FILE [--units m|cm|mm] [--fit-max-length L] | --object NAME) --preset P "
     "[--strategy random-grasps|wuc|edge-following] [--steps N] [--sensor standard|hi-res] [--motion-cm S] "
     "[--seed S] "
-    "[--pose random|x,y,z,rx,ry,rz] [--db DB] --out FILE [--force]";
+    "[--pose random|x,y,z,rx,ry,rz] [--db DB] [--edge-max-rise X] --out FILE [--force]";
 
 std::string joined_command_line(const std::vector<std::string>& args) {
   std::string line = "haptoscope record";
@@ -104,6 +107,12 @@ Result<recording::RecordOptions> options_from(const ParsedArgs& a, const std::ve
     if (!v) return v.error();
     if (*v < 0.0 || *v > 20.0) return Error{"--motion-cm: expected 0..20, got " + *s};
     o.motion_sigma_t = *v / 100.0;
+  }
+  if (auto s = a.get("edge-max-rise")) {
+    auto v = parse_double(*s, "edge-max-rise");
+    if (!v) return v.error();
+    if (!(*v >= 0.0 && *v <= 1.0)) return Error{"--edge-max-rise: expected 0..1, got " + *s};
+    o.edge_max_rise = *v;
   }
   if (auto s = a.get("seed")) {
     auto v = parse_integer(*s, "seed");

@@ -27,6 +27,7 @@
 #include "core/parts/region_truth.hpp"
 #include "core/parts/sensel_free_space.hpp"
 #include "core/recognition/evaluation.hpp"
+#include "core/sensor/edge_periphery.hpp"
 #include "core/sensor/tactile_edges.hpp"
 #include "core/session/session_store.hpp"
 
@@ -131,9 +132,10 @@ int main(int argc, char** argv) {
           for (const auto& l : session->sensors)
             if (l.id == image.sensor_id) layout = &l;
           if (layout == nullptr || !layout->used_for_contact) continue;
-          edges.add(
-              sensor::edges_to_world(sensor::detect_edges(image, *layout, detection), image, *layout, model),
-              step.index);
+          edges.add(sensor::edges_to_world(sensor::detect_edges_without_peripheries(
+                                               image, *layout, detection, params.regions.edge_max_rise),
+                                           image, *layout, model),
+                    step.index);
         }
       if (free_only) {
         const auto k =

@@ -32,6 +32,7 @@
 #include "core/recognition/batch_ransac.hpp"
 #include "core/recognition/evaluation.hpp"
 #include "core/recognition/hypothesis_ops.hpp"
+#include "core/sensor/edge_periphery.hpp"
 #include "core/sensor/tactile_edges.hpp"
 #include "core/session/session_store.hpp"
 
@@ -63,6 +64,7 @@ int main(int argc, char** argv) {
   // "truecloud" (each region point replaced by its nearest true-object point at the true pose, with
   // its database normal: the region's support without noise or misregistration).
   std::string variant = "region";
+  bool point_rows = false;  // --points: one line per region on where its points lie against the truth
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--db" && i + 1 < argc)
@@ -73,6 +75,8 @@ int main(int argc, char** argv) {
       variant = argv[++i];
     else if (a == "--set" && i + 1 < argc)
       sets.emplace_back(argv[++i]);
+    else if (a == "--points")
+      point_rows = true;
     else
       sessions.push_back(a);
   }
@@ -133,9 +137,10 @@ int main(int argc, char** argv) {
           for (const auto& l : session->sensors)
             if (l.id == image.sensor_id) layout = &l;
           if (layout == nullptr || !layout->used_for_contact) continue;
-          edges.add(
-              sensor::edges_to_world(sensor::detect_edges(image, *layout, detection), image, *layout, model),
-              step.index);
+          edges.add(sensor::edges_to_world(sensor::detect_edges_without_peripheries(
+                                               image, *layout, detection, params.regions.edge_max_rise),
+                                           image, *layout, model),
+                    step.index);
         }
       parts::PartsStepInput in;
       in.step = step.index;
@@ -238,10 +243,51 @@ int main(int argc, char** argv) {
         const double median_rank = ranks.empty() ? 0.0 : ranks[ranks.size() / 2];
         const double share_in_w = ranks.empty() ? 0.0 : static_cast<double>(in_w) / ranks.size();
 
-        const double lw_true =
-            recognition::evaluate(T_true_part, cloud, free, true_model.model.distance_field,
-                                  recognition::evaluation_params(rp))
-                .log_weight;
+        const recognition::Evaluation ev_true = recognition::evaluate(
+            T_true_part, cloud, free, true_model.model.distance_field, recognition::evaluation_params(rp));
+        const double lw_true = ev_true.log_weight;
+        if (point_rows) {
+          // Where the region's points lie against the truth: on the true object's surface (fine cloud
+          // within 3 mm at the true pose), within 5 / 10 mm of any part of the true object, and its edge
+          // points within 5 mm of any of the true object's part edges; lw_true split into Eq 4.1's mean
+          // and the free-space term.
+          const auto& obj = db->objects[static_cast<std::size_t>(true_object)];
+          const geometry::Pose T_object_world = T_true.inverse(Eigen::Isometry);
+          int on_surface = 0, near_part5 = 0, near_part10 = 0, off_part_on_surface = 0, edge_near = 0;
+          for (const auto& p : cloud) {
+            const geometry::Vec3 q = T_object_world * p;
+            const bool on = obj.fine_tree.nearest(q).distance < 0.003;
+            double best = 1e9;
+            for (int part : part_db->of_object[static_cast<std::size_t>(true_object)]) {
+              const auto& pi = part_db->info[static_cast<std::size_t>(part)];
+              const geometry::Vec3 qp = pi.T_object_part.inverse(Eigen::Isometry) * q;
+              best = std::min(best,
+                              pdb.objects[static_cast<std::size_t>(part)].model.distance_field.distance(qp));
+            }
+            on_surface += on ? 1 : 0;
+            near_part5 += best < 0.005 ? 1 : 0;
+            near_part10 += best < 0.010 ? 1 : 0;
+            off_part_on_surface += (on && best >= 0.010) ? 1 : 0;
+          }
+          geometry::Cloud true_edges;
+          for (int part : part_db->of_object[static_cast<std::size_t>(true_object)]) {
+            const auto& pi = part_db->info[static_cast<std::size_t>(part)];
+            for (const auto& e : pi.edge_points) true_edges.push_back(pi.T_object_part * e);
+          }
+          const geometry::KdTree edge_tree(true_edges);
+          for (const auto& e : edge->points)
+            edge_near +=
+                (!true_edges.empty() && edge_tree.nearest(T_object_world * e).distance < 0.005) ? 1 : 0;
+          const double n = std::max<std::size_t>(1, cloud.size());
+          std::printf(
+              "  points %zu: on_surface %.2f  near_part<5mm %.2f  <10mm %.2f  on_surface_but_>10mm %.2f;  "
+              "edge points %zu near a true edge %.2f;  lw_true contact %.4f free %.4f (%d free pts)\n",
+              cloud.size(), on_surface / n, near_part5 / n, near_part10 / n, off_part_on_surface / n,
+              edge->points.size(),
+              edge->points.empty() ? 0.0 : static_cast<double>(edge_near) / edge->points.size(),
+              -ev_true.mean_contact_error, ev_true.log_weight + ev_true.mean_contact_error,
+              ev_true.free_points);
+        }
         std::printf("%-18s %4d %4d %-18s %6zu %5.2f %6d %5zu %5d %5d %9d %9.2f %9.0f %9.4f  %.4f %s\n",
                     session->ground_truth.object.c_str(), step.index, r.id,
                     part_db->info[static_cast<std::size_t>(t.part)].name.c_str(), cloud.size(), t.share,

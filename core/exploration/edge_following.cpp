@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "core/sensor/edge_periphery.hpp"
 #include "core/sim/grasp.hpp"
 #include "core/sim/pad_motion.hpp"
 
@@ -86,7 +87,8 @@ EdgeFollower::EdgeFollower(const sensor::SensorLayout& layout, EdgeFollowingPara
 std::vector<int> EdgeFollower::observe(const sensor::TactileImage& image, int step) {
   sensor::SensorModelParams model;
   model.contact_threshold = params_.detection.contact_threshold;
-  const auto edges2 = sensor::detect_edges(image, layout_, params_.detection);
+  const auto edges2 =
+      sensor::detect_edges_without_peripheries(image, layout_, params_.detection, params_.edge_max_rise);
   return edges_.add(sensor::edges_to_world(edges2, image, layout_, model), step);
 }
 

@@ -41,6 +41,12 @@ struct EdgeFollowingParams {
   int approach_attempts = 8;        // random approach directions tried in one step before giving up
   mapping::CumulativeEdgeParams edges;
   sensor::EdgeDetectionParams detection;
+  // Tactile-Image edges whose compression rises inward by more than this are contact peripheries on a
+  // curved surface, not object edges, and are not followed (sensor/edge_periphery.hpp). Not in the
+  // thesis (project choice, docs/parts.md "Session 8": on the round objects 145 of 187 edges lie on the
+  // smooth sides, so the follower circles there and rarely reaches a rim). >= 1: every edge (default;
+  // `record --edge-max-rise X`).
+  double edge_max_rise = 1.0;
 };
 
 // One step's motion, as executed (TRUE pad pose) and described.

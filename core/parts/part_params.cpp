@@ -56,6 +56,21 @@ Status set_parts_param(PartsParams& params, const std::string& assignment) {
     params.search.normal_tolerance = v;
     return ok_status();
   }
+  if (name == "part_edge_max_rise") {
+    double v = 0.0;
+    try {
+      std::size_t used = 0;
+      v = std::stod(value, &used);
+      if (used != value.size()) throw std::invalid_argument(value);
+    } catch (const std::exception&) {
+      return make_error("", "parameter '" + name + "'",
+                        "expected a number (compression rise; 1 keeps every edge), got '" + value + "'");
+    }
+    if (!(v >= 0.0) || !std::isfinite(v))
+      return make_error("", "parameter '" + name + "'", "expected a finite value >= 0, got " + value);
+    params.regions.edge_max_rise = v;
+    return ok_status();
+  }
   return recognition::set_param(params.filter, assignment);
 }
 

@@ -38,6 +38,16 @@ struct RegionParams {
   double modified_share = 0.10;  // a region whose point count changed by more than this share is Modified
   int min_region_points = 12;    // fewer segmented points: not a region yet (no filter)
   int min_edge_points = 3;       // cumulative edges with fewer points are no region
+  // Tactile-Image edges whose compression rises inward by more than this (mean over the edge of the
+  // compression 3 sensels up its gradient minus the edge sensel's) are contact peripheries on curved
+  // surfaces, not object edges, and do not join the cumulative edges the regions come from
+  // (sensor/edge_periphery.hpp). Not in the thesis (project choice, docs/parts.md "Session 8"): 145 of
+  // the 187 edges on the round-rim objects lie on their smooth sides; 0.05 drops 73 % of those and
+  // keeps 79 % (rims) / 85 % (straight edges) of the true ones. >= 1 keeps every edge: the default,
+  // because on sessions recorded without the test (the follower's default) dropping the edges
+  // afterwards lowered the rates (measured: correct run-steps 126 vs 138 of 400); sessions recorded
+  // with `record --edge-max-rise X` are to be run with the same X (the follower saw those edges).
+  double edge_max_rise = 1.0;
 };
 
 // The exit strategy (§9.3.3).
@@ -97,7 +107,8 @@ struct PartsParams {
 };
 
 // `--set name=value` for recognition by parts: part_feature_pruning (0/1) and part_normal_tolerance
-// (rad) set `search`; every other name is a region-filter parameter (recognition::set_param on
+// (rad) set `search`, part_distinct_first (0/1) `fitting`, part_edge_max_rise (compression, >= 0)
+// `regions`; every other name is a region-filter parameter (recognition::set_param on
 // `filter`). Errors name the parameter and what was expected; `params` is unchanged on error.
 [[nodiscard]] Status set_parts_param(PartsParams& params, const std::string& assignment);
 

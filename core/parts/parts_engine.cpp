@@ -6,6 +6,7 @@
 
 #include "core/parts/parts_run_key.hpp"
 #include "core/parts/regions.hpp"
+#include "core/sensor/edge_periphery.hpp"
 
 namespace haptoscope::parts {
 namespace {
@@ -38,7 +39,7 @@ class PartsEngineRecognizer final : public recognition::Recognizer {
         parts_(std::move(parts)),
         params_(params),
         recognizer_(*parts_, params_, seed),
-        replay_(session, params.filter.contact_threshold),
+        replay_(session, params.filter.contact_threshold, params.regions.edge_max_rise),
         geometry_(geometry) {}
 
   recognition::Method method() const override { return recognition::Method::parts; }
@@ -107,8 +108,9 @@ class PartsEngineRecognizer final : public recognition::Recognizer {
 
 }  // namespace
 
-SessionEdgeReplay::SessionEdgeReplay(const session::Session& session, double contact_threshold)
-    : session_(session) {
+SessionEdgeReplay::SessionEdgeReplay(const session::Session& session, double contact_threshold,
+                                     double max_rise)
+    : session_(session), max_rise_(max_rise) {
   detection_.contact_threshold = contact_threshold;
   model_.contact_threshold = contact_threshold;
 }
@@ -125,9 +127,10 @@ double SessionEdgeReplay::advance(int step) {
       for (const auto& l : session_.sensors)
         if (l.id == image.sensor_id) layout = &l;
       if (layout == nullptr || !layout->used_for_contact) continue;
-      edges_.add(
-          sensor::edges_to_world(sensor::detect_edges(image, *layout, detection_), image, *layout, model_),
-          s.index);
+      edges_.add(sensor::edges_to_world(
+                     sensor::detect_edges_without_peripheries(image, *layout, detection_, max_rise_), image,
+                     *layout, model_),
+                 s.index);
       last_sensor_ = image.T_world_sensor.translation();
     }
   return ms_since(t0);
@@ -226,7 +229,9 @@ std::shared_ptr<const engine::StepDetail> PartsEngineRun::restore(
       error_ = loaded ? std::string("no part database") : loaded.error().message;
   }
   if (geometry_ && result.has_maps) {
-    if (!replay_) replay_ = std::make_unique<SessionEdgeReplay>(session_, params_.filter.contact_threshold);
+    if (!replay_)
+      replay_ = std::make_unique<SessionEdgeReplay>(session_, params_.filter.contact_threshold,
+                                                    params_.regions.edge_max_rise);
     (void)replay_->advance(result.step);
     auto full = std::make_shared<PartsStepView>(*stored);
     full->edges = replay_->edges().edges();

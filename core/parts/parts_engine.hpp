@@ -34,7 +34,8 @@ namespace haptoscope::parts {
 // The cumulative edges of a session rebuilt step by step, with the explored flags from the actions.
 class SessionEdgeReplay {
  public:
-  SessionEdgeReplay(const session::Session& session, double contact_threshold);
+  // max_rise: RegionParams::edge_max_rise (contact peripheries are dropped, sensor/edge_periphery.hpp).
+  SessionEdgeReplay(const session::Session& session, double contact_threshold, double max_rise);
   // Adds step `step`'s edges (steps in order, each once); returns the time it took (ms).
   double advance(int step);
   [[nodiscard]] const mapping::CumulativeEdges& edges() const { return edges_; }
@@ -45,6 +46,7 @@ class SessionEdgeReplay {
   mapping::CumulativeEdges edges_;
   sensor::EdgeDetectionParams detection_;
   sensor::SensorModelParams model_;
+  double max_rise_ = 1.0;
   std::optional<Eigen::Vector3d> last_sensor_;  // the last touching step's sensor position
 };
 

@@ -12,7 +12,7 @@ namespace {
 
 // A new member must be added to parts_params_json (else two runs differing in it share a key): these
 // sizes are what the JSON below covers.
-static_assert(sizeof(RegionParams) == 2 * sizeof(double) + 2 * sizeof(int),
+static_assert(sizeof(RegionParams) == 3 * sizeof(double) + 2 * sizeof(int),
               "RegionParams changed: update parts_params_json");
 static_assert(sizeof(ExitParams) == 3 * sizeof(double), "ExitParams changed: update parts_params_json");
 static_assert(sizeof(FittingParams) == 6 * sizeof(int) + 2 * sizeof(double),
@@ -27,7 +27,8 @@ std::string parts_params_json(const PartsParams& p) {
   j["regions"] = {{"region_distance", p.regions.region_distance},
                   {"modified_share", p.regions.modified_share},
                   {"min_region_points", p.regions.min_region_points},
-                  {"min_edge_points", p.regions.min_edge_points}};
+                  {"min_edge_points", p.regions.min_edge_points},
+                  {"edge_max_rise", p.regions.edge_max_rise}};
   j["exit"] = {{"overlap_min", p.exit.overlap_min},
                {"overlap_distance", p.exit.overlap_distance},
                {"part_quality_min", p.exit.part_quality_min}};

@@ -4,6 +4,7 @@
 
 #include "core/engine/engine.hpp"
 #include "core/mapping/session_mapper.hpp"
+#include "core/sensor/edge_periphery.hpp"
 #include "core/sensor/tactile_edges.hpp"
 
 namespace haptoscope::parts {
@@ -34,9 +35,10 @@ Status run_parts_session(const session::Session& session, const PartDatabase& pa
         for (const auto& l : session.sensors)
           if (l.id == image.sensor_id) layout = &l;
         if (layout == nullptr || !layout->used_for_contact) continue;
-        edges.add(
-            sensor::edges_to_world(sensor::detect_edges(image, *layout, detection), image, *layout, model),
-            step.index);
+        edges.add(sensor::edges_to_world(sensor::detect_edges_without_peripheries(
+                                             image, *layout, detection, params.regions.edge_max_rise),
+                                         image, *layout, model),
+                  step.index);
       }
     PartsSessionStep out;
     out.step = step.index;

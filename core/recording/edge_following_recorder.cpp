@@ -76,6 +76,7 @@ Result<RecordSummary> record_edge_following(const RecordOptions& options, const 
 
   exploration::EdgeFollowingParams params;
   params.s_objmax = options.s_objmax;
+  params.edge_max_rise = options.edge_max_rise;
   exploration::EdgeFollower follower(sim_layout, params);
   const sensor::SensorModelParams sensor_model;
   geometry::Cloud believed_cloud;

@@ -46,6 +46,7 @@ struct RecordOptions {
   bool overwrite = false;
   std::string notes;             // stored in the metadata (the command line, for example)
   RequestSource request_source;  // edge-following only: the recogniser's requests (see RequestSource)
+  double edge_max_rise = 1.0;    // edge-following only: EdgeFollowingParams::edge_max_rise (>= 1: off)
 };
 
 struct StepReport {
