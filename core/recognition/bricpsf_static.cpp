@@ -34,7 +34,8 @@ class BricpsfStatic final : public Recognizer {
 
     // Algorithm 1 lines 3-7: evolve S_{t-1} with ICP (limited) and Eq 5.1.
     std::vector<TrackedHypothesis> evolved = state_;
-    if (!refine_icp(evolved, contact, free, db_, params_, ops_, input.step, cancel, out.times))
+    point_steps_.update(contact.size(), input.step);
+    if (!refine_icp(evolved, contact, free, db_, params_, ops_, input.step, cancel, out.times, &point_steps_))
       return cancel_step(out, state_, t0);
     for (TrackedHypothesis& h : evolved) h.hypothesis.origin = HypothesisOrigin::evolved;
     evolved = drop_near_duplicates(std::move(evolved));  // see hypothesis_state.hpp (§5.3.1)
@@ -57,6 +58,10 @@ class BricpsfStatic final : public Recognizer {
     const Split split = psi_split(params_);
     std::vector<TrackedHypothesis> next =
         resample(std::move(evolved), split.evolved, std::move(fresh), split.fresh);
+    // With sigma_eef > 0 the admitted new hypotheses are re-weighted with the step offsets too (one scale).
+    if (!evaluate_fresh_corrected(next, input.step, contact, free, db_, params_, ops_, &point_steps_, cancel,
+                                  out.times))
+      return cancel_step(out, state_, t0);
     record_step(next, input.step, ids_);
     state_ = std::move(next);
     return finish_step(out, state_, t0);
@@ -71,6 +76,7 @@ class BricpsfStatic final : public Recognizer {
   const HypothesisOps& ops_;
   IdCounter ids_;
   std::vector<TrackedHypothesis> state_;
+  PointSteps point_steps_;  // the step of each PC_cum point (step_offsets.hpp)
 };
 
 }  // namespace

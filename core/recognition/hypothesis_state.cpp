@@ -118,10 +118,69 @@ RansacRun run_ransac(const BatchRansacInput& input, const database::Database& db
   return run;
 }
 
+StepCorrection step_correction(const RecognitionParams& params, const PointSteps* point_steps,
+                               std::size_t contact_points) {
+  StepCorrection c;
+  c.params.sigma_eef = params.sigma_eef;
+  c.params.max_correspondence_distance = params.icp_max_correspondence;
+  c.steps = point_steps;
+  c.active = c.params.sigma_eef > 0.0 && point_steps != nullptr &&
+             point_steps->groups_of_points().size() == contact_points && point_steps->groups() > 1;
+  return c;
+}
+
+Evaluation evaluate_corrected(const Hypothesis& h, const database::Database& db,
+                              const EvaluationClouds& clouds, const EvaluationParams& eval,
+                              const HypothesisOps& ops, const StepCorrection& correction) {
+  if (!correction.active) return ops.evaluate(db, h.object, h.T_world_object, clouds, eval);
+  const database::DatabaseObject& o = db.objects[static_cast<std::size_t>(h.object)];
+  const std::vector<int>& groups = correction.steps->groups_of_points();
+  const std::vector<Eigen::Vector3d> offsets =
+      estimate_step_offsets(clouds.contact, groups, correction.steps->groups(), o.fine_tree,
+                            o.model.fine_normals, h.T_world_object, correction.params);
+  const geometry::Cloud corrected = apply_step_offsets(clouds.contact, groups, offsets);
+  EvaluationClouds moved = clouds;
+  moved.contact = corrected;
+  return ops.evaluate(db, h.object, h.T_world_object, moved, eval);
+}
+
+bool evaluate_fresh_corrected(std::vector<TrackedHypothesis>& hyps, int step, const geometry::Cloud& contact,
+                              const geometry::Cloud& free, const database::Database& db,
+                              const RecognitionParams& params, const HypothesisOps& ops,
+                              const PointSteps* point_steps, const std::atomic<bool>* cancel,
+                              StageTimes& times) {
+  const StepCorrection correction = step_correction(params, point_steps, contact.size());
+  if (!correction.active) return true;
+  std::vector<int> fresh;
+  for (std::size_t i = 0; i < hyps.size(); ++i) {
+    const Hypothesis& h = hyps[i].hypothesis;
+    if (h.origin == HypothesisOrigin::ransac && h.origin_step == step) fresh.push_back(static_cast<int>(i));
+  }
+  if (fresh.empty()) return true;
+  const EvaluationParams eval = evaluation_params(params);
+  EvaluationClouds clouds{contact, {}, nullptr};
+  geometry::PointGrid free_grid;
+  if (params.use_free_space) {
+    clouds.free = free;
+    free_grid = geometry::PointGrid(free, free_grid_cell(params.res_free));
+    clouds.free_grid = &free_grid;
+  }
+  const auto t0 = Clock::now();
+  const bool done = parallel_for(static_cast<int>(fresh.size()), cancel, [&](int k) {
+    Hypothesis& h = hyps[static_cast<std::size_t>(fresh[static_cast<std::size_t>(k)])].hypothesis;
+    h.evaluation = evaluate_corrected(h, db, clouds, eval, ops, correction);
+  });
+  times.evaluation_ms += ms_since(t0);
+  if (done) sort_ranked(hyps);
+  return done;
+}
+
 bool refine_icp(std::vector<TrackedHypothesis>& hyps, const geometry::Cloud& contact,
                 const geometry::Cloud& free, const database::Database& db, const RecognitionParams& params,
-                const HypothesisOps& ops, int step, const std::atomic<bool>* cancel, StageTimes& times) {
+                const HypothesisOps& ops, int step, const std::atomic<bool>* cancel, StageTimes& times,
+                const PointSteps* point_steps) {
   const IcpParams icp = icp_params(params);
+  const StepCorrection correction = step_correction(params, point_steps, contact.size());
   const EvaluationParams eval = evaluation_params(params);
   EvaluationClouds clouds{contact, {}, nullptr};
   geometry::PointGrid free_grid;
@@ -138,7 +197,7 @@ bool refine_icp(std::vector<TrackedHypothesis>& hyps, const geometry::Cloud& con
     const IcpResult r = ops.refine(db, h.object, contact, h.T_world_object, icp);  // Algorithm 1 line 4
     const auto t1 = Clock::now();
     h.T_world_object = r.T_world_object;
-    h.evaluation = ops.evaluate(db, h.object, h.T_world_object, clouds, eval);  // Algorithm 1 line 5 (Eq 5.1)
+    h.evaluation = evaluate_corrected(h, db, clouds, eval, ops, correction);  // Algorithm 1 line 5 (Eq 5.1)
     icp_ms[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::milli>(t1 - t0).count();
     eval_ms[static_cast<std::size_t>(i)] = ms_since(t1);
     HypothesisStepRecord record;

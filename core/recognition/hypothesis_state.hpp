@@ -13,6 +13,7 @@
 #include "core/recognition/hypothesis_ops.hpp"
 #include "core/recognition/icp.hpp"
 #include "core/recognition/recognizer.hpp"
+#include "core/recognition/step_offsets.hpp"
 
 namespace haptoscope::recognition::detail {
 
@@ -88,7 +89,32 @@ void set_tactile_inputs(BatchRansacInput& ransac, const StepInput& input, const 
 [[nodiscard]] bool refine_icp(std::vector<TrackedHypothesis>& hyps, const geometry::Cloud& contact,
                               const geometry::Cloud& free, const database::Database& db,
                               const RecognitionParams& params, const HypothesisOps& ops, int step,
-                              const std::atomic<bool>* cancel, StageTimes& times);
+                              const std::atomic<bool>* cancel, StageTimes& times,
+                              const PointSteps* point_steps = nullptr);
+
+// The static methods' step-offset correction (step_offsets.hpp; a project choice, not in the thesis):
+// active when params.sigma_eef > 0 and `point_steps` gives one step per contact point and more than one
+// step. Then a hypothesis is evaluated (Eq 5.1) on PC_cum with each step's points moved by that step's MAP
+// offset at the hypothesis (estimate_step_offsets: the EEF error of METHOD.md §10 the hypothesis implies),
+// the free-space points as they are; inactive: Eq 5.1 on PC_cum.
+struct StepCorrection {
+  StepOffsetParams params;
+  const PointSteps* steps = nullptr;
+  bool active = false;
+};
+[[nodiscard]] StepCorrection step_correction(const RecognitionParams& params, const PointSteps* point_steps,
+                                             std::size_t contact_points);
+[[nodiscard]] Evaluation evaluate_corrected(const Hypothesis& h, const database::Database& db,
+                                            const EvaluationClouds& clouds, const EvaluationParams& eval,
+                                            const HypothesisOps& ops, const StepCorrection& correction);
+// With the correction active: re-evaluates the hypotheses Batch RANSAC proposed at `step` (origin ransac,
+// origin_step == step) with it, so that they rank against the corrected evolved ones on one scale, and
+// sorts `hyps` again. Inactive: nothing. Returns false when cancelled.
+[[nodiscard]] bool evaluate_fresh_corrected(std::vector<TrackedHypothesis>& hyps, int step,
+                                            const geometry::Cloud& contact, const geometry::Cloud& free,
+                                            const database::Database& db, const RecognitionParams& params,
+                                            const HypothesisOps& ops, const PointSteps* point_steps,
+                                            const std::atomic<bool>* cancel, StageTimes& times);
 
 // Batch RANSAC hypotheses (best first, at most `keep`) as new tracked hypotheses of step `step`
 // (origin ransac, id -1 until record_step).
