@@ -152,7 +152,8 @@ struct RunSummary {
 // method's new hypotheses at most max_fresh_per_object_movable per object (a new parameter: every hash).
 // r7: geometric_registrations 25 by default (was 0) and geometric_registrations_movable (0), the bounded
 // ICP nearest-point search (same pairs; a new parameter: every hash).
-inline constexpr const char* kResultsRevision = "r7";
+// r8: sigma_eef, static BRICPSF's per-step EEF offsets (off by default; a new parameter: every hash).
+inline constexpr const char* kResultsRevision = "r8";
 
 // The revision stored with a run: kResultsRevision, "+" the extension's revision when there is one.
 [[nodiscard]] std::string results_revision(const MethodExtension* extension);
