@@ -44,12 +44,17 @@
 // object was in the state at 3 of 8 first steps (bench_movable_diagnose --part run, 12 + 12 sessions;
 // docs/accuracy.md "Session 7: movable"). With at most 3 per object, >= 34 objects enter the first
 // state and >= 7 each later step; the true object's map then competes at equal penalty_pts.
-// **Decision** (geometric candidates; project choice): the movable method's Batch RANSAC reads
-// geometric_registrations_movable (0), not the static methods' geometric_registrations (25). With 25 the
-// movable end-to-end floor failed (tests/recognition/test_bricpsf_movable_ranking.cpp: mug seed 43 ended
-// 63 mm off). Why is not measured yet (a guess: one step's patch admits geometric candidates that fit
-// wrong poses as well as the true one, and Eq 5.6 then protects them); `--set
-// geometric_registrations_movable=G` tries it.
+// **Decision** (geometric candidates; project choice, not in the thesis): the movable method's Batch
+// RANSAC takes geometric_registrations_movable (25) of its R registrations per triplet from candidates
+// chosen by geometry (geometric_triples.hpp), its own parameter beside the static methods'
+// geometric_registrations. Measured (docs/accuracy.md "Session 8: movable"; 12 + 12 movable sessions, 45
+// objects, two random streams): correct run-steps of 120 from a mean of 34 at 0 (the thesis's FPFH-pruned
+// draws) to 60 at 25 (10 and 50: 42-47), 58-75 % at step 9 instead of 33-50 %; the true object is then
+// near its pose in the state at all but 4 of 235 run-steps, and what is left is a near shape of the same
+// first-step cohort fitting the patches 1-2 % better. Under the thesis's protocol (20 objects, pitcher and
+// beer bottle) 131 instead of 109 of 160 run-steps. One step's patch also fits some wrong poses of the
+// right object: the end-to-end floor's blocks seed 42 keeps such a first-step pose (70 mm) through Eq 5.6
+// (tests/recognition/test_bricpsf_movable_ranking.cpp).
 // Near-identical evolved hypotheses keep only the oldest, as in bricpsf (hypothesis_state.hpp).
 // A step with no more than min_valid_points new points, or StepInput::valid false, keeps the state
 // (the object is taken as not moved); its history records the step unchanged.

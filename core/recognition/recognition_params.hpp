@@ -81,8 +81,9 @@ struct RecognitionParams {
   int max_fresh_per_object_movable = 3;  // at most this many of the movable method's Batch RANSAC
                                          // hypotheses per object and step (the first step's np included;
                                          // 0: no limit, the thesis; not in it; bricpsf_movable.cpp)
-  int geometric_registrations_movable = 0;  // geometric_registrations of the movable method's Batch RANSAC
-                                            // (0: all FPFH-pruned, the thesis; not in it; docs/accuracy.md)
+  int geometric_registrations_movable = 25;  // geometric_registrations of the movable method's Batch
+                                             // RANSAC (0: all FPFH-pruned, the thesis; not in it;
+                                             // bricpsf_movable.cpp)
 };
 
 // One row of the descriptor table.
