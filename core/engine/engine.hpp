@@ -153,7 +153,8 @@ struct RunSummary {
 // r7: geometric_registrations 25 by default (was 0) and geometric_registrations_movable (0), the bounded
 // ICP nearest-point search (same pairs; a new parameter: every hash).
 // r8: sigma_eef, static BRICPSF's per-step EEF offsets (off by default; a new parameter: every hash).
-inline constexpr const char* kResultsRevision = "r8";
+// r9: geometric_registrations_movable 25 by default (was 0; docs/accuracy.md "Session 8: movable").
+inline constexpr const char* kResultsRevision = "r9";
 
 // The revision stored with a run: kResultsRevision, "+" the extension's revision when there is one.
 [[nodiscard]] std::string results_revision(const MethodExtension* extension);
