@@ -50,6 +50,24 @@ TEST_F(CliPartsTest, EdgeFollowingRecordThenEdgeFigures) {
   EXPECT_NE(r.output.find("edge 0:"), std::string::npos) << r.output;
 }
 
+TEST_F(CliPartsTest, EdgeMaxRiseRecordsAndIsChecked) {
+  // The follower's contact-periphery test (docs/parts.md "Session 8"): a cube's edges are flat faces
+  // ending at edges, so the follower still finds and follows them; out-of-range values are refused.
+  const std::string session = path("rise.hsession");
+  CommandRun r =
+      run("record --mesh " + mesh_ + " --units mm --preset ground --strategy edge-following --steps 8 " +
+          "--seed 3 --pose 0,0,0,0.3,0.2,0.1 --edge-max-rise 0.05 --out " + session);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("follow-edge"), std::string::npos) << r.output;
+  for (const char* bad : {"2", "-0.1", "abc"}) {
+    r = run("record --mesh " + mesh_ + " --units mm --preset ground --strategy edge-following --steps 2 " +
+            "--edge-max-rise " + bad + " --out " + path("bad.hsession"));
+    EXPECT_NE(r.exit_code, 0) << bad;
+    EXPECT_NE(r.output.find("edge-max-rise"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(path("bad.hsession"))) << bad;
+  }
+}
+
 TEST_F(CliPartsTest, BadInputIsNamed) {
   CommandRun r = run("record --mesh " + mesh_ + " --units mm --preset ground --strategy crawl --out " +
                      path("a.hsession"));
