@@ -46,7 +46,7 @@ double overlap(const cv::Mat& a, const cv::Mat& b) {  // intersection over union
 
 TEST(ViewerSelection, SelectedHypothesisCoversWhereItsObjectProjects) {
   const fs::path scratch = scratch_dir();
-  constexpr int kStep = 3;
+  constexpr int kStep = 2;
   auto first = render(session_args(scratch) + " --step " + std::to_string(kStep) +
                       " --panel scene --size 520x440 --out " + (scratch / "first.png").string());
   ASSERT_EQ(first.exit_code, 0) << first.output;
