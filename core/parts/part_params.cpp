@@ -34,6 +34,17 @@ Status set_bool(bool& field, const std::string& name, const std::string& value) 
   return ok_status();
 }
 
+// A number-valued parts parameter; `what` names its unit in the error ("rad", ...).
+Result<double> parse_number(const std::string& name, const std::string& value, const std::string& what) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(value, &used);
+    if (used == value.size()) return v;
+  } catch (const std::exception&) {
+  }
+  return make_error("", "parameter '" + name + "'", "expected a number (" + what + "), got '" + value + "'");
+}
+
 }  // namespace
 
 Status set_parts_param(PartsParams& params, const std::string& assignment) {
@@ -43,29 +54,18 @@ Status set_parts_param(PartsParams& params, const std::string& assignment) {
   if (name == "part_feature_pruning") return set_bool(params.search.feature_pruning, name, value);
   if (name == "part_distinct_first") return set_bool(params.fitting.distinct_parts_first, name, value);
   if (name == "part_normal_tolerance") {
-    double v = 0.0;
-    try {
-      std::size_t used = 0;
-      v = std::stod(value, &used);
-      if (used != value.size()) throw std::invalid_argument(value);
-    } catch (const std::exception&) {
-      return make_error("", "parameter '" + name + "'", "expected a number (rad), got '" + value + "'");
-    }
+    const Result<double> parsed = parse_number(name, value, "rad");
+    if (!parsed) return parsed.error();
+    const double v = parsed.value();
     if (!(v > 0.0 && v <= M_PI))
       return make_error("", "parameter '" + name + "'", "expected a value in (0, pi] rad, got " + value);
     params.search.normal_tolerance = v;
     return ok_status();
   }
   if (name == "part_edge_max_rise") {
-    double v = 0.0;
-    try {
-      std::size_t used = 0;
-      v = std::stod(value, &used);
-      if (used != value.size()) throw std::invalid_argument(value);
-    } catch (const std::exception&) {
-      return make_error("", "parameter '" + name + "'",
-                        "expected a number (compression rise; 1 keeps every edge), got '" + value + "'");
-    }
+    const Result<double> parsed = parse_number(name, value, "compression rise; 1 keeps every edge");
+    if (!parsed) return parsed.error();
+    const double v = parsed.value();
     if (!(v >= 0.0) || !std::isfinite(v))
       return make_error("", "parameter '" + name + "'", "expected a finite value >= 0, got " + value);
     params.regions.edge_max_rise = v;

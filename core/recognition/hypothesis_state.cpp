@@ -31,6 +31,22 @@ void sort_ranked(std::vector<TrackedHypothesis>& hyps) {
 }
 
 namespace {
+// Eq 5.1's clouds: PC_cum,t and, when the free space is used, PC_free,t with its grid. Neither copied nor
+// moved: clouds.free_grid points at free_grid.
+struct EvaluationInput {
+  EvaluationClouds clouds;
+  geometry::PointGrid free_grid;
+  EvaluationInput(const geometry::Cloud& contact, const geometry::Cloud& free,
+                  const RecognitionParams& params)
+      : clouds{contact, {}, nullptr} {
+    if (!params.use_free_space) return;
+    clouds.free = free;
+    free_grid = geometry::PointGrid(free, free_grid_cell(params.res_free));
+    clouds.free_grid = &free_grid;
+  }
+  EvaluationInput(const EvaluationInput&) = delete;
+  EvaluationInput& operator=(const EvaluationInput&) = delete;
+};
 bool near_identical(const Hypothesis& a, const Hypothesis& b) {
   if (a.object != b.object) return false;
   const geometry::Pose D = a.T_world_object.inverse(Eigen::Isometry) * b.T_world_object;
@@ -158,13 +174,8 @@ bool evaluate_fresh_corrected(std::vector<TrackedHypothesis>& hyps, int step, co
   }
   if (fresh.empty()) return true;
   const EvaluationParams eval = evaluation_params(params);
-  EvaluationClouds clouds{contact, {}, nullptr};
-  geometry::PointGrid free_grid;
-  if (params.use_free_space) {
-    clouds.free = free;
-    free_grid = geometry::PointGrid(free, free_grid_cell(params.res_free));
-    clouds.free_grid = &free_grid;
-  }
+  const EvaluationInput input(contact, free, params);
+  const EvaluationClouds& clouds = input.clouds;
   const auto t0 = Clock::now();
   const bool done = parallel_for(static_cast<int>(fresh.size()), cancel, [&](int k) {
     Hypothesis& h = hyps[static_cast<std::size_t>(fresh[static_cast<std::size_t>(k)])].hypothesis;
@@ -182,13 +193,8 @@ bool refine_icp(std::vector<TrackedHypothesis>& hyps, const geometry::Cloud& con
   const IcpParams icp = icp_params(params);
   const StepCorrection correction = step_correction(params, point_steps, contact.size());
   const EvaluationParams eval = evaluation_params(params);
-  EvaluationClouds clouds{contact, {}, nullptr};
-  geometry::PointGrid free_grid;
-  if (params.use_free_space) {
-    clouds.free = free;
-    free_grid = geometry::PointGrid(free, free_grid_cell(params.res_free));
-    clouds.free_grid = &free_grid;
-  }
+  const EvaluationInput input(contact, free, params);
+  const EvaluationClouds& clouds = input.clouds;
   std::vector<double> icp_ms(hyps.size(), 0.0), eval_ms(hyps.size(), 0.0);
   const bool done = parallel_for(static_cast<int>(hyps.size()), cancel, [&](int i) {
     TrackedHypothesis& th = hyps[static_cast<std::size_t>(i)];
