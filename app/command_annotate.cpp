@@ -154,6 +154,8 @@ Result<RunSettings> run_settings(const ParsedArgs& a, const session::Session& s)
       if (Status st = recognition::set_param(r.params, assignment_text); !st)
         return Error{"--set: " + st.error().message};
   if (Status st = recognition::validate(r.params); !st) return st.error();
+  r.params =
+      engine::effective_params(r.params, r.method, s.metadata);  // the engine's key (session_params.hpp)
   return r;
 }
 

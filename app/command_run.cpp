@@ -130,7 +130,10 @@ int run_run(const std::vector<std::string>& args) {
   }
   const Method method = o.method.value_or(engine::default_method(session->metadata));
   const bool has_gt = session->has_ground_truth;
-  if (Status s = engine::check_compatible(*session, *db, o.params); !s) {
+  // What the engine runs, hashes and stores: sigma_eef < 0 (the default) from the session's preset.
+  const recognition::RecognitionParams effective =
+      engine::effective_params(o.params, method, session->metadata);
+  if (Status s = engine::check_compatible(*session, *db, effective); !s) {
     std::fprintf(stderr, "haptoscope: %s\n", s.error().message.c_str());
     return 2;
   }
@@ -144,9 +147,13 @@ int run_run(const std::vector<std::string>& args) {
     std::printf("session %s: %zu steps, ground truth %s\n", o.session_path.c_str(), session->steps.size(),
                 has_gt ? session->ground_truth.object.c_str() : "(none)");
     std::printf("method %s, params hash %s, seed %llu, database %s (%zu objects)\n",
-                recognition::to_string(method), recognition::params_hash(o.params).c_str(),
+                recognition::to_string(method), recognition::params_hash(effective).c_str(),
                 static_cast<unsigned long long>(o.seed.value_or(session->metadata.seed)), o.db_path.c_str(),
                 db->objects.size());
+    if (o.params.sigma_eef < 0.0 && effective.sigma_eef > 0.0)
+      std::printf(
+          "sigma_eef %g m (per-step EEF offsets, from the session's %s preset; --set sigma_eef=0: off)\n",
+          effective.sigma_eef, session->metadata.preset.c_str());
     std::printf("step  valid  top-1 object                 weight  gt rank  pose err (mm)  time (ms)\n");
     std::fflush(stdout);
     eng.set_progress([&](int step, int) {
@@ -173,7 +180,7 @@ int run_run(const std::vector<std::string>& args) {
     nlohmann::ordered_json j;
     j["session"] = o.session_path;
     j["method"] = recognition::to_string(method);
-    j["params"] = nlohmann::ordered_json::parse(recognition::params_to_json(o.params));
+    j["params"] = nlohmann::ordered_json::parse(recognition::params_to_json(summary.params));
     j["params_hash"] = summary.params_hash;
     nlohmann::ordered_json steps = nlohmann::ordered_json::array();
     for (int k = 0; k < eng.published(); ++k) {

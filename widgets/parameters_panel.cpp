@@ -7,7 +7,10 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <string>
 #include <variant>
 
 #include "widgets/input_script.hpp"
@@ -22,6 +25,7 @@ struct ParametersPanelState {
   std::string synced_hash;  // params_hash of the model's parameters the draft was taken from
   std::string file = "params.json";
   std::string file_message;
+  nlohmann::json drawn = nlohmann::json::object();  // the table's last frame, for the recipe
 };
 
 constexpr recognition::Method kMethods[] = {
@@ -39,31 +43,70 @@ void describe(const recognition::ParamDescriptor& d, const std::string& default_
   ImGui::EndTooltip();
 }
 
-// One row; returns true when the user finished an edit that changed the value.
-bool edit_row(const recognition::ParamDescriptor& d, recognition::RecognitionParams& draft) {
+// The value column's width: the widest value or default as text (InputDouble's "%.6g", InputInt's
+// "%d"), its frame padding and room for the caret, at least the header's and four characters'.
+constexpr const char* kDoubleFormat = "%.6g";
+
+std::string value_text(const recognition::ParamDescriptor& d, const recognition::RecognitionParams& p) {
+  char text[48] = "";
+  if (auto m = std::get_if<double recognition::RecognitionParams::*>(&d.member))
+    std::snprintf(text, sizeof(text), kDoubleFormat, p.*(*m));
+  else if (auto mi = std::get_if<int recognition::RecognitionParams::*>(&d.member))
+    std::snprintf(text, sizeof(text), "%d", p.*(*mi));
+  else if (auto mb = std::get_if<bool recognition::RecognitionParams::*>(&d.member))
+    std::snprintf(text, sizeof(text), "%s", p.*(*mb) ? "true" : "false");
+  return text;
+}
+
+float value_field_width(const recognition::RecognitionParams& draft) {
+  static const recognition::RecognitionParams defaults;
+  const ImGuiStyle& style = ImGui::GetStyle();
+  float widest = std::max(ImGui::CalcTextSize("value").x, ImGui::GetFontSize() * 4);
+  for (const auto& d : recognition::param_descriptors()) {
+    if (std::holds_alternative<bool recognition::RecognitionParams::*>(d.member)) continue;
+    widest = std::max({widest, ImGui::CalcTextSize(value_text(d, draft).c_str()).x,
+                       ImGui::CalcTextSize(value_text(d, defaults).c_str()).x});
+  }
+  return std::ceil(widest + 2 * style.FramePadding.x + ImGui::GetFontSize() * 0.5f);
+}
+
+// `name` cut to `max_width` pixels with ".." when longer (the tooltip names it in full).
+std::string fitted_name(const char* name, float max_width) {
+  std::string s = name;
+  if (ImGui::CalcTextSize(s.c_str()).x <= max_width) return s;
+  while (!s.empty() && ImGui::CalcTextSize((s + "..").c_str()).x > max_width) s.pop_back();
+  return s + "..";
+}
+
+// One row; returns true when the user finished an edit that changed the value. `drawn` gets what the
+// row showed (for the figure recipe: tests check that values are not clipped).
+bool edit_row(const recognition::ParamDescriptor& d, recognition::RecognitionParams& draft, float name_width,
+              float field_width, nlohmann::json& drawn) {
   static const recognition::RecognitionParams defaults;
   bool committed = false;
-  char default_text[48];
+  const std::string default_text = value_text(d, defaults);
   ImGui::TableNextRow();
   ImGui::TableNextColumn();
-  ImGui::TextUnformatted(d.name);
-  const std::string tooltip_name = d.name;
+  ImGui::AlignTextToFramePadding();
+  const std::string shown_name = fitted_name(d.name, name_width);
+  ImGui::TextUnformatted(shown_name.c_str());
+  describe(d, default_text);
   ImGui::TableNextColumn();
-  ImGui::SetNextItemWidth(-1);
   ImGui::PushID(d.name);
   bool modified = false;
+  const std::string text = value_text(d, draft);
   if (auto m = std::get_if<double recognition::RecognitionParams::*>(&d.member)) {
-    std::snprintf(default_text, sizeof(default_text), "%g", defaults.*(*m));
     double v = draft.*(*m);
-    ImGui::InputDouble("##v", &v, 0.0, 0.0, "%.6g");
+    ImGui::SetNextItemWidth(field_width);
+    ImGui::InputDouble("##v", &v, 0.0, 0.0, kDoubleFormat);
     if (ImGui::IsItemDeactivatedAfterEdit() && v != draft.*(*m)) {
       draft.*(*m) = v;
       committed = true;
     }
     modified = draft.*(*m) != defaults.*(*m);
   } else if (auto mi = std::get_if<int recognition::RecognitionParams::*>(&d.member)) {
-    std::snprintf(default_text, sizeof(default_text), "%d", defaults.*(*mi));
     int v = draft.*(*mi);
+    ImGui::SetNextItemWidth(field_width);
     ImGui::InputInt("##v", &v, 0, 0);
     if (ImGui::IsItemDeactivatedAfterEdit() && v != draft.*(*mi)) {
       draft.*(*mi) = v;
@@ -71,7 +114,6 @@ bool edit_row(const recognition::ParamDescriptor& d, recognition::RecognitionPar
     }
     modified = draft.*(*mi) != defaults.*(*mi);
   } else if (auto mb = std::get_if<bool recognition::RecognitionParams::*>(&d.member)) {
-    std::snprintf(default_text, sizeof(default_text), "%s", defaults.*(*mb) ? "true" : "false");
     bool v = draft.*(*mb);
     if (ImGui::Checkbox("##v", &v)) {
       draft.*(*mb) = v;
@@ -80,17 +122,30 @@ bool edit_row(const recognition::ParamDescriptor& d, recognition::RecognitionPar
     modified = draft.*(*mb) != defaults.*(*mb);
   }
   note_item(std::string("parameters.") + d.name);  // the value field
+  const ImVec2 field_min = ImGui::GetItemRectMin(), field_max = ImGui::GetItemRectMax();
   describe(d, default_text);
   ImGui::PopID();
   ImGui::TableNextColumn();
-  if (modified)
-    ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "%s", default_text);
-  else
-    ImGui::TextDisabled("%s", default_text);
-  ImGui::TableNextColumn();
+  ImGui::AlignTextToFramePadding();
   ImGui::TextDisabled("%s", d.unit);
   ImGui::TableNextColumn();
+  ImGui::AlignTextToFramePadding();
+  if (modified)
+    ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "%s", default_text.c_str());
+  else
+    ImGui::TextDisabled("%s", default_text.c_str());
+  ImGui::TableNextColumn();
+  ImGui::AlignTextToFramePadding();
   ImGui::TextDisabled("%s", d.equation);
+  const bool is_bool = std::holds_alternative<bool recognition::RecognitionParams::*>(d.member);
+  drawn.push_back(
+      {{"name", d.name},
+       {"shown_name", shown_name},
+       {"value", text},
+       {"field", {field_min.x, field_min.y, field_max.x, field_max.y}},
+       // The frame the value's text needs (a checkbox: its square).
+       {"text_width",
+        is_bool ? 0.0f : ImGui::CalcTextSize(text.c_str()).x + 2 * ImGui::GetStyle().FramePadding.x}});
   return committed;
 }
 
@@ -111,7 +166,10 @@ void draw_run_controls(PanelContext& ctx) {
     ImGui::SameLine();
     if (ImGui::Button("Run again") && model.session() && model.database()) (void)model.restart_engine();
   }
-  ImGui::TextDisabled("params hash %s", recognition::params_hash(model.params()).c_str());
+  // The run's (effective) parameters: sigma_eef < 0 resolved from the session (session_params.hpp).
+  ImGui::TextDisabled(
+      "params hash %s",
+      (summary.params_hash.empty() ? recognition::params_hash(model.params()) : summary.params_hash).c_str());
 }
 
 }  // namespace
@@ -156,18 +214,32 @@ void draw_parameters_panel(PanelContext& ctx) {
     ImGui::SameLine();
     ImGui::TextDisabled("%s", s.file_message.c_str());
   }
-  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
+  // The table scrolls sideways instead of squeezing a column: the parameter's name stays (frozen) with its
+  // value beside it; a name wider than the panel leaves for the value is cut with "..".
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const float field_width = value_field_width(s.draft);
+  const float visible = ImGui::GetContentRegionAvail().x - style.ScrollbarSize;
+  const float name_width =
+      std::max(ImGui::GetFontSize() * 6, visible - field_width - 4 * style.CellPadding.x - 2.0f);
+  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollX | ImGuiTableFlags_ScrollY |
                                 ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingFixedFit;
+  nlohmann::json& drawn = s.drawn;
+  drawn = {{"field_width", field_width}, {"name_width", name_width}, {"rows", nlohmann::json::array()}};
   if (!ImGui::BeginTable("##params", 5, flags)) return;
-  ImGui::TableSetupScrollFreeze(0, 1);
-  ImGui::TableSetupColumn("parameter");
-  ImGui::TableSetupColumn("value", ImGuiTableColumnFlags_WidthStretch);
-  ImGui::TableSetupColumn("default");
+  {
+    const ImVec2 origin = ImGui::GetCursorScreenPos();
+    drawn["table_x"] = {origin.x, origin.x + visible};  // what shows without scrolling sideways
+  }
+  ImGui::TableSetupScrollFreeze(1, 1);
+  ImGui::TableSetupColumn("parameter", ImGuiTableColumnFlags_NoHide);
+  ImGui::TableSetupColumn("value");
   ImGui::TableSetupColumn("unit");
+  ImGui::TableSetupColumn("default");
   ImGui::TableSetupColumn("eq.");
   ImGui::TableHeadersRow();
   bool committed = false;
-  for (const auto& d : recognition::param_descriptors()) committed = edit_row(d, s.draft) || committed;
+  for (const auto& d : recognition::param_descriptors())
+    committed = edit_row(d, s.draft, name_width, field_width, drawn["rows"]) || committed;
   ImGui::EndTable();
   if (committed) {
     if (Status valid = recognition::validate(s.draft); !valid) {
@@ -177,6 +249,12 @@ void draw_parameters_panel(PanelContext& ctx) {
       model.set_params(s.draft);  // restarts the engine (or serves the cached run for this hash)
     }
   }
+}
+
+nlohmann::json save_parameters_settings(PanelContext& ctx) {
+  // What the table showed: per row the name as shown, the value's text, its field (pixels in the
+  // image) and the width its text needs; not read back.
+  return ctx.ui.panel_state<ParametersPanelState>("parameters").drawn;
 }
 
 }  // namespace haptoscope::widgets

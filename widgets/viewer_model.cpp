@@ -102,7 +102,7 @@ Status ViewerModel::restart_engine() {
     return started;
   }
   log_.info(std::string("recognition started: ") + recognition::to_string(method_) + ", params hash " +
-            recognition::params_hash(params_));
+            summary_.params_hash);  // the effective parameters' (session_params.hpp)
   return ok_status();
 }
 

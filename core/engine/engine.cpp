@@ -133,7 +133,9 @@ Status Engine::start(const session::Session& session, const database::Database& 
   cancel();
   (void)wait();
   if (Status s = recognition::validate(params); !s) return s;
-  if (Status s = check_compatible(session, db, params); !s) return s;
+  // What the run uses, hashes and reports: the session-dependent defaults resolved (session_params.hpp).
+  const recognition::RecognitionParams effective = effective_params(params, method, session.metadata);
+  if (Status s = check_compatible(session, db, effective); !s) return s;
   if (options.worker_nice < -1 || options.worker_nice > 19)
     return make_error("", "worker_nice",
                       std::to_string(options.worker_nice) + " is outside -1 (unchanged) .. 19");
@@ -142,8 +144,9 @@ Status Engine::start(const session::Session& session, const database::Database& 
   job.session = &session;
   job.db = &db;
   job.method = method;
-  job.params = params;
-  job.params_hash = options.extension ? options.extension->params_hash() : recognition::params_hash(params);
+  job.params = effective;
+  job.params_hash =
+      options.extension ? options.extension->params_hash() : recognition::params_hash(effective);
   job.seed = seed.value_or(session.metadata.seed);
   job.options = options;
   if (session.has_ground_truth)
@@ -156,6 +159,7 @@ Status Engine::start(const session::Session& session, const database::Database& 
     summary_.state = RunState::running;
     summary_.method = recognition::to_string(method);
     summary_.params_hash = job.params_hash;
+    summary_.params = job.params;
     summary_.seed = job.seed;
     summary_.steps = static_cast<int>(session.steps.size());
   }

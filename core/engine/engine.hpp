@@ -29,6 +29,7 @@
 #include "core/common/result.hpp"
 #include "core/database/database.hpp"
 #include "core/engine/metrics.hpp"
+#include "core/engine/session_params.hpp"
 #include "core/engine/worker_priority.hpp"
 #include "core/geometry/kd_tree.hpp"
 #include "core/mapping/mapping_params.hpp"
@@ -128,8 +129,10 @@ enum class RunState { idle, running, finished, cancelled, failed };
 
 struct RunSummary {
   RunState state = RunState::idle;
-  std::string method;       // "bricpsf", ...
-  std::string params_hash;  // recognition::params_hash
+  std::string method;                     // "bricpsf", ...
+  std::string params_hash;                // recognition::params_hash of `params` (or the extension's)
+  recognition::RecognitionParams params;  // what the run uses: the requested ones with the session's
+                                          // defaults resolved (effective_params, session_params.hpp)
   std::uint64_t seed = 0;
   int steps = 0;             // steps in the session
   int published = 0;         // snapshots published
@@ -189,7 +192,9 @@ class Engine {
   // Cancels and joins a running run, clears the snapshots, validates the parameters and the
   // compatibility (errors returned, nothing started), then starts the worker. `session` and `db`
   // must outlive the run (until wait() returns or the engine is destroyed). Seed: metadata.seed
-  // unless given. Not from the progress callback (it runs on the worker, which start() joins).
+  // unless given. The run uses, hashes and stores effective_params(params, method, metadata)
+  // (session_params.hpp: sigma_eef < 0 from the session's preset); RunSummary::params holds them.
+  // Not from the progress callback (it runs on the worker, which start() joins).
   [[nodiscard]] Status start(const session::Session& session, const database::Database& db,
                              recognition::Method method, const recognition::RecognitionParams& params,
                              std::optional<std::uint64_t> seed = std::nullopt,

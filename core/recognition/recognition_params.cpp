@@ -91,10 +91,11 @@ constexpr ParamDescriptor kTable[] = {
   {"icp_convergence", &P::icp_convergence, "m", 0.0, 1.0, false, "§5.3.1",
    "ICP stops when one iteration moves no contact point farther than this against the object (a project "
    "choice, not in the thesis)"},
-  {"sigma_eef", &P::sigma_eef, "m", 0.0, 1.0, false, "§6",
+  {"sigma_eef", &P::sigma_eef, "m", -1.0, 1.0, false, "§6",
    "per-step EEF position error (std dev per axis, METHOD.md §10) that static BRICPSF corrects for: each "
    "hypothesis is evaluated with every step's contact points moved by that step's MAP offset (0: no "
-   "correction, the thesis; 0.01 for underwater sessions; not in the thesis)"},
+   "correction, the thesis; -1, the default: from the session, its preset's EEF error when above 3 mm, "
+   "i.e. 0.01 for underwater, deep-sea and corroded sessions, else 0; not in the thesis)"},
   {"icp_max_iterations_movable", &P::icp_max_iterations_movable, "count", 0.0, 1000.0, false, "§5.5",
    "ICP iterations of the movable method's per-step motion estimate (a project choice, not in the thesis)"},
   {"num_triplets_movable", &P::num_triplets_movable, "count", 1.0, 100000.0, false, "§5.5",

@@ -59,9 +59,11 @@ struct RecognitionParams {
   double icp_max_rotation = 0.2;         // rad: max total ICP change of orientation per step
   double icp_convergence = 1e-4;         // m: ICP stops when an iteration moves no contact point farther
                                          // against the object (0.1 mm; not in the thesis; icp.hpp)
-  double sigma_eef = 0.0;  // m: per-step EEF position error (std dev per axis, METHOD.md §10) that BRICPSF
-                           // (static) corrects each hypothesis' contact points for per step before Eq 5.1
-                           // (0: no correction, the thesis; underwater 0.01; not in it; step_offsets.hpp)
+  double sigma_eef = -1.0;  // m: per-step EEF position error (std dev per axis, METHOD.md §10) that BRICPSF
+                            // (static) corrects each hypothesis' contact points for per step before Eq 5.1
+                            // (0: no correction, the thesis; < 0: from the session, the engine's
+                            // effective_params: its preset's EEF error, underwater 0.01, ground 0; not in
+                            // the thesis; step_offsets.hpp). The recognisers treat < 0 as 0.
   // §7 Movable objects
   int num_triplets_movable = 50;        // N for movable sessions
   double max_motion = 0.03;             // m: maximum allowed object translation per step (3 sigma_t, 1 cm)

@@ -139,7 +139,9 @@ TEST_F(AnnotatedEngine, MetricsUseTheEditedGroundTruth) {
 }
 
 TEST_F(AnnotatedEngine, StoredResultsOfOtherAnnotationsAreStale) {
-  const std::string method = "bricpsf", params = recognition::params_hash(small_params());
+  // The engine keys a run by its effective parameters (engine/session_params.hpp).
+  const std::string method = "bricpsf", params = recognition::params_hash(engine::effective_params(
+                                            small_params(), Method::bricpsf, session_.metadata));
   auto none = stored_results_state(path_, method, params, "");
   ASSERT_TRUE(none.ok()) << none.error().message;
   EXPECT_EQ(*none, StoredResults::none);

@@ -193,6 +193,14 @@ Engine::RecognizerFactory fake_factory(std::atomic<int>* calls, int delay_ms,
 
 // ---------------------------------------------------------------- mechanics (fake recogniser)
 
+// The results key of a default bricpsf run on the fixture's ground session: the effective parameters'
+// hash (session_params.hpp; sigma_eef from the session's preset, 0 for ground).
+std::string default_key() {
+  session::SessionMetadata ground;
+  ground.preset = "ground";
+  return recognition::params_hash(effective_params(RecognitionParams{}, Method::bricpsf, ground));
+}
+
 TEST_F(EngineTest, FakeRunPublishesEveryStepStoresAndServesFromCache) {
   std::atomic<int> calls{0};
   std::vector<int> progress;
@@ -221,7 +229,7 @@ TEST_F(EngineTest, FakeRunPublishesEveryStepStoresAndServesFromCache) {
   ASSERT_TRUE(last->metrics.has_value());
   EXPECT_EQ(last->object_names.front(), db_->objects[0].info.name);
 
-  auto stored = session::load_results(path_, "bricpsf", recognition::params_hash(RecognitionParams{}));
+  auto stored = session::load_results(path_, "bricpsf", default_key());
   ASSERT_TRUE(stored.ok()) << stored.error().message;
   ASSERT_TRUE(stored->has_value());
   EXPECT_EQ((*stored)->steps.size(), 4u);
@@ -267,7 +275,7 @@ TEST_F(EngineTest, StoredRunOfAnotherCodeRevisionIsRecomputed) {
   engine.set_recognizer_factory(fake_factory(&calls, 0));
   ASSERT_TRUE(engine.start(session_, *db_, Method::bricpsf, RecognitionParams{}).ok());
   ASSERT_EQ(engine.wait().state, RunState::finished);
-  const std::string hash = recognition::params_hash(RecognitionParams{});
+  const std::string hash = default_key();
   auto stored = session::load_results(path_, "bricpsf", hash);
   ASSERT_TRUE(stored.ok() && stored->has_value());
   EXPECT_EQ((*stored)->revision, kResultsRevision);
@@ -303,7 +311,7 @@ TEST_F(EngineTest, CancelStopsTheRunAndStoresNothing) {
   EXPECT_EQ(s.state, RunState::cancelled);
   EXPECT_EQ(engine.published(), 0);
   EXPECT_FALSE(s.stored);
-  auto stored = session::load_results(path_, "bricpsf", recognition::params_hash(RecognitionParams{}));
+  auto stored = session::load_results(path_, "bricpsf", default_key());
   ASSERT_TRUE(stored.ok()) << stored.error().message;
   EXPECT_FALSE(stored->has_value());
 }
