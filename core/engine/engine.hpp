@@ -157,7 +157,9 @@ struct RunSummary {
 // ICP nearest-point search (same pairs; a new parameter: every hash).
 // r8: sigma_eef, static BRICPSF's per-step EEF offsets (off by default; a new parameter: every hash).
 // r9: geometric_registrations_movable 25 by default (was 0; docs/accuracy.md "Session 8: movable").
-inline constexpr const char* kResultsRevision = "r9";
+// r10: sigma_eef defaults to "from the session" (-1): static BRICPSF corrects the per-step EEF offsets on
+// underwater, deep-sea and corroded sessions (1 cm), not on ground (session_params.hpp).
+inline constexpr const char* kResultsRevision = "r10";
 
 // The revision stored with a run: kResultsRevision, "+" the extension's revision when there is one.
 [[nodiscard]] std::string results_revision(const MethodExtension* extension);
