@@ -66,7 +66,6 @@ int steps_until_blocks_lead(double d_outlier_movable, std::uint64_t seed) {
   // max_fresh_per_object_movable's 3 per object, blocks hypotheses enter the first state too and lead
   // at either scale (that limit's own test: BricpsfMovable.NewHypothesesAtMostMaxFreshPerObject).
   params.max_fresh_per_object_movable = 0;
-  params.geometric_registrations_movable = 0;  // the KNOWN BUG above EndToEndFloorOnMovingPatches
   auto r = make_recognizer(Method::bricpsf_movable, db, params, seed);
   std::mt19937_64 rng(seed);
   Pose T_mug = random_pose(seed + 1), T_blocks = random_pose(seed + 2);
@@ -105,10 +104,6 @@ TEST(BricpsfMovableRanking, Eq55LetsANewFittingHypothesisOvertakeAnOldOneThatSto
 // near-true one born a step later although the latter's wt_cont is higher from step 2 on (penalty_pts
 // 0.96; docs/accuracy.md "Session 8: movable"). The mean over the correct runs, the floor before, is
 // decided by such one run.
-// KNOWN BUG (session 8, not fixed): at r9 with the default geometric_registrations_movable = 25 these
-// two tests' inputs (patches without pad normals) give the movable method no hypotheses at all (ranked
-// empty at every step); at r7's stream they did. Until that is found, both run with 0, the thesis's
-// FPFH-only proposals, so that they still test Eq 5.5 / 5.6 and the motion composition.
 TEST(BricpsfMovableRanking, EndToEndFloorOnMovingPatches) {
   const database::Database& db = small_database();
   int correct = 0, within_1cm = 0, runs = 0;
@@ -117,9 +112,7 @@ TEST(BricpsfMovableRanking, EndToEndFloorOnMovingPatches) {
     const Cloud shape = object_cloud(db, name, 0.003);
     const Cloud& model = db.objects[static_cast<std::size_t>(object)].model.fine_points;
     for (const std::uint64_t seed : {41u, 42u, 43u}) {
-      RecognitionParams params = movable_params();
-      params.geometric_registrations_movable = 0;  // the KNOWN BUG above
-      auto r = make_recognizer(Method::bricpsf_movable, db, params, seed);
+      auto r = make_recognizer(Method::bricpsf_movable, db, movable_params(), seed);
       std::mt19937_64 rng(seed * 7);
       Pose truth = random_pose(seed + 100);
       StepOutput out;
