@@ -27,8 +27,8 @@ inline constexpr PanelRect top{0.0f, 0.0f, 1.0f, 0.09f};
 inline constexpr PanelRect left{0.0f, 0.09f, 0.42f, 0.56f};
 inline constexpr PanelRect center{0.42f, 0.09f, 0.30f, 0.56f};
 inline constexpr PanelRect right{0.72f, 0.09f, 0.28f, 0.56f};
-inline constexpr PanelRect bottom_left{0.0f, 0.65f, 0.52f, 0.35f};
-inline constexpr PanelRect bottom_center{0.52f, 0.65f, 0.26f, 0.35f};
+inline constexpr PanelRect bottom_left{0.0f, 0.65f, 0.48f, 0.35f};
+inline constexpr PanelRect bottom_center{0.48f, 0.65f, 0.30f, 0.35f};
 inline constexpr PanelRect bottom_right{0.78f, 0.65f, 0.22f, 0.35f};
 }  // namespace slot
 
@@ -62,6 +62,7 @@ nlohmann::json save_hypotheses_settings(PanelContext& ctx);  // k
 void load_hypotheses_settings(PanelContext& ctx, const nlohmann::json& settings);
 void draw_plots_panel(PanelContext& ctx);
 void draw_parameters_panel(PanelContext& ctx);
+nlohmann::json save_parameters_settings(PanelContext& ctx);  // what the table drew (value fields)
 void draw_session_panel(PanelContext& ctx);
 void draw_log_panel(PanelContext& ctx);
 void draw_scene_panel(PanelContext& ctx);

@@ -13,9 +13,9 @@ void draw_session_panel(PanelContext& ctx) {
   } else {
     const auto& m = s->metadata;
     ImGui::TextWrapped("%s", ctx.model.session_path().c_str());
-    ImGui::Text("%zu steps, preset %s, strategy %s, seed %llu", s->steps.size(), m.preset.c_str(),
-                m.strategy.c_str(), static_cast<unsigned long long>(m.seed));
-    ImGui::Text("recorded %s by Haptoscope %s", m.created_utc.c_str(), m.tool_version.c_str());
+    ImGui::TextWrapped("%zu steps, preset %s, strategy %s, seed %llu", s->steps.size(), m.preset.c_str(),
+                       m.strategy.c_str(), static_cast<unsigned long long>(m.seed));
+    ImGui::TextWrapped("recorded %s by Haptoscope %s", m.created_utc.c_str(), m.tool_version.c_str());
     ImGui::Text("%zu %s pads%s", s->sensors.size(), m.sensor_kind.c_str(),
                 m.movable ? ", movable object" : "");
     if (s->has_ground_truth)
@@ -26,16 +26,16 @@ void draw_session_panel(PanelContext& ctx) {
   ImGui::Separator();
   if (const database::Database* db = ctx.model.database()) {
     ImGui::TextWrapped("database %s", ctx.model.database_path().c_str());
-    ImGui::Text("%zu objects, content %.12s", db->objects.size(), db->info.content_hash.c_str());
+    ImGui::TextWrapped("%zu objects, content %.12s", db->objects.size(), db->info.content_hash.c_str());
   } else {
     ImGui::TextDisabled("no database open (File > Open database)");
   }
   const auto& r = ctx.model.run_summary();
-  ImGui::Text("run %s: %s, params %s, seed %llu", engine::to_string(r.state), r.method.c_str(),
-              r.params_hash.c_str(), static_cast<unsigned long long>(r.seed));
+  ImGui::TextWrapped("run %s: %s, params %s, seed %llu", engine::to_string(r.state), r.method.c_str(),
+                     r.params_hash.c_str(), static_cast<unsigned long long>(r.seed));
   if (const auto& snap = ctx.model.current())
-    ImGui::Text("step %d: %zu contact points, %zu free-space points, %.0f ms", snap->step,
-                snap->cumulative_cloud.size(), snap->free_space_cloud.size(), snap->times.total_ms);
+    ImGui::TextWrapped("step %d: %zu contact points, %zu free-space points, %.0f ms", snap->step,
+                       snap->cumulative_cloud.size(), snap->free_space_cloud.size(), snap->times.total_ms);
 }
 
 }  // namespace haptoscope::widgets
