@@ -34,6 +34,9 @@ const std::vector<FlagSpec> kRecordFlags = {
     {"edge-max-rise", true,
      "X: edge-following: do not follow edges whose compression rises inward by more than X (contact "
      "peripheries on curved surfaces; default 1 = follow every edge)"},
+    {"no-end-approach", false,
+     "edge-following: after an image of contact peripheries only, slide at random instead of "
+     "approaching the surface's end along them (the end approach acts only with --edge-max-rise < 1)"},
     {"quiet", false, "no progress lines"},
     {"help", false, "this text"},
 };
@@ -42,7 +45,7 @@ constexpr const char* kSynopsis =
     "haptoscope record (--mesh FILE [--units m|cm|mm] [--fit-max-length L] | --object NAME) --preset P "
     "[--strategy random-grasps|wuc|edge-following] [--steps N] [--sensor standard|hi-res] [--motion-cm S] "
     "[--seed S] "
-    "[--pose random|x,y,z,rx,ry,rz] [--db DB] [--edge-max-rise X] --out FILE [--force]";
+    "[--pose random|x,y,z,rx,ry,rz] [--db DB] [--edge-max-rise X] [--no-end-approach] --out FILE [--force]";
 
 std::string joined_command_line(const std::vector<std::string>& args) {
   std::string line = "haptoscope record";
@@ -114,6 +117,7 @@ Result<recording::RecordOptions> options_from(const ParsedArgs& a, const std::ve
     if (!(*v >= 0.0 && *v <= 1.0)) return Error{"--edge-max-rise: expected 0..1, got " + *s};
     o.edge_max_rise = *v;
   }
+  o.end_approach = !a.has("no-end-approach");
   if (auto s = a.get("seed")) {
     auto v = parse_integer(*s, "seed");
     if (!v) return v.error();

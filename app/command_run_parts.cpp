@@ -21,6 +21,7 @@
 #include "core/parts/part_database.hpp"
 #include "core/parts/parts_engine.hpp"
 #include "core/parts/parts_run_key.hpp"
+#include "core/parts/recording_params.hpp"
 #include "core/session/session_store.hpp"
 
 namespace haptoscope::app {
@@ -217,6 +218,8 @@ int run_run_parts(const std::vector<std::string>& args) {
     std::printf("method parts, filter params hash %s, seed %llu, database %s (%zu objects, %zu parts)\n",
                 recognition::params_hash(params.filter).c_str(), static_cast<unsigned long long>(run_seed),
                 db_path->c_str(), db->objects.size(), part_summary->rows.size());
+    std::printf("edges: part_edge_max_rise %g (%s)\n", run->params().regions.edge_max_rise,
+                parts::to_string(parts::edge_max_rise_source(params, session->metadata)));
     std::printf(
         "step  regions  recog.  top-1 object             weight  parts  gt rank  pose err (mm)  "
         "time (ms)  request\n");
@@ -252,6 +255,8 @@ int run_run_parts(const std::vector<std::string>& args) {
     j["method"] = "parts";
     j["params"] = nlohmann::ordered_json::parse(recognition::params_to_json(params.filter));
     j["params_hash"] = recognition::params_hash(params.filter);
+    j["edges"] = {{"part_edge_max_rise", run->params().regions.edge_max_rise},
+                  {"source", parts::to_string(parts::edge_max_rise_source(params, session->metadata))}};
     j["steps"] = std::move(steps);
     if (has_gt && !session->ground_truth.T_world_object.empty())
       j["ground_truth"] = {{"object", session->ground_truth.object},

@@ -88,6 +88,8 @@ int info(const std::vector<std::string>& args) {
     j["sensor_kind"] = m.sensor_kind;
     j["movable"] = m.movable;
     j["notes"] = m.notes;
+    j["recording_params"] = nlohmann::json::object();  // format 3 (FORMAT.md); empty before
+    for (const auto& p : m.recording_params) j["recording_params"][p.name] = p.value;
     j["steps"] = s->steps.size();
     j["valid_steps"] = valid;
     j["sensors"] = nlohmann::json::array();
@@ -130,6 +132,11 @@ int info(const std::vector<std::string>& args) {
   std::printf("preset       %s%s, strategy %s, seed %llu\n", m.preset.c_str(),
               m.movable ? " (movable object)" : "", m.strategy.c_str(),
               static_cast<unsigned long long>(m.seed));
+  if (!m.recording_params.empty()) {
+    std::printf("recording   ");
+    for (const auto& p : m.recording_params) std::printf(" %s=%g", p.name.c_str(), p.value);
+    std::printf("\n");
+  }
   std::printf("steps        %zu (%d valid)\n", s->steps.size(), valid);
   std::printf("sensors      %zu x %s pads:", s->sensors.size(), m.sensor_kind.c_str());
   for (const auto& l : s->sensors) std::printf(" %s(%dx%d)", l.name.c_str(), l.rows, l.cols);

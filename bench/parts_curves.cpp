@@ -24,6 +24,7 @@
 #include "core/mapping/session_mapper.hpp"
 #include "core/mapping/step_contacts.hpp"
 #include "core/parts/parts_recognizer.hpp"
+#include "core/parts/recording_params.hpp"
 #include "core/parts/region_truth.hpp"
 #include "core/parts/sensel_free_space.hpp"
 #include "core/recognition/evaluation.hpp"
@@ -132,9 +133,11 @@ int main(int argc, char** argv) {
           for (const auto& l : session->sensors)
             if (l.id == image.sensor_id) layout = &l;
           if (layout == nullptr || !layout->used_for_contact) continue;
-          edges.add(sensor::edges_to_world(sensor::detect_edges_without_peripheries(
-                                               image, *layout, detection, params.regions.edge_max_rise),
-                                           image, *layout, model),
+          edges.add(sensor::edges_to_world(
+                        sensor::detect_edges_without_peripheries(
+                            image, *layout, detection,
+                            parts::with_recording_params(params, session->metadata).regions.edge_max_rise),
+                        image, *layout, model),
                     step.index);
         }
       if (free_only) {

@@ -28,6 +28,7 @@
 #include "core/mapping/session_mapper.hpp"
 #include "core/parts/part_ransac.hpp"
 #include "core/parts/parts_recognizer.hpp"
+#include "core/parts/recording_params.hpp"
 #include "core/parts/region_truth.hpp"
 #include "core/recognition/batch_ransac.hpp"
 #include "core/recognition/evaluation.hpp"
@@ -137,9 +138,11 @@ int main(int argc, char** argv) {
           for (const auto& l : session->sensors)
             if (l.id == image.sensor_id) layout = &l;
           if (layout == nullptr || !layout->used_for_contact) continue;
-          edges.add(sensor::edges_to_world(sensor::detect_edges_without_peripheries(
-                                               image, *layout, detection, params.regions.edge_max_rise),
-                                           image, *layout, model),
+          edges.add(sensor::edges_to_world(
+                        sensor::detect_edges_without_peripheries(
+                            image, *layout, detection,
+                            parts::with_recording_params(params, session->metadata).regions.edge_max_rise),
+                        image, *layout, model),
                     step.index);
         }
       parts::PartsStepInput in;

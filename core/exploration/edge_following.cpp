@@ -84,13 +84,54 @@ std::optional<Pose> aligned_to_contact(const sensor::SensorLayout& layout, const
 EdgeFollower::EdgeFollower(const sensor::SensorLayout& layout, EdgeFollowingParams params)
     : layout_(layout), params_(params), edges_(params.edges) {}
 
+namespace {
+
+// Mean and principal direction of a world point set (nullopt below 3 points).
+std::optional<std::pair<Vec3, Vec3>> principal_line(const geometry::Cloud& points) {
+  if (points.size() < 3) return std::nullopt;
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : points) scatter += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  return std::pair{mean, Vec3(eig.eigenvectors().col(2).normalized())};
+}
+
+}  // namespace
+
 std::vector<int> EdgeFollower::observe(const sensor::TactileImage& image, int step) {
   sensor::SensorModelParams model;
   model.contact_threshold = params_.detection.contact_threshold;
-  const auto edges2 =
-      sensor::detect_edges_without_peripheries(image, layout_, params_.detection, params_.edge_max_rise);
-  return edges_.add(sensor::edges_to_world(edges2, image, layout_, model), step);
+  const std::vector<double> c =
+      sensor::compression_image(image, layout_, params_.detection.contact_threshold);
+  const std::vector<sensor::TactileEdge2d> all = sensor::detect_edges(c, layout_, params_.detection);
+  std::vector<sensor::TactileEdge2d> kept =
+      sensor::drop_contact_peripheries(all, c, layout_, params_.edge_max_rise);
+  periphery_.reset();
+  if (params_.end_approach && kept.empty() && !all.empty()) {
+    // Every edge was a periphery: remember the longest one's line for an end approach.
+    const auto world = sensor::edges_to_world(all, image, layout_, model);
+    const sensor::TactileEdge3d* longest = nullptr;
+    for (const auto& e : world)
+      if (longest == nullptr || e.points.size() > longest->points.size()) longest = &e;
+    if (longest != nullptr)
+      if (auto line = principal_line(longest->points)) periphery_ = Periphery{line->first, line->second};
+  }
+  return edges_.add(sensor::edges_to_world(kept, image, layout_, model), step);
 }
+
+namespace {
+
+// The pad pose that approaches `target` along -`along` (from outside), its long axis along `across`.
+Pose end_approach_start(const Vec3& target, const Vec3& along, const Vec3& across, double distance) {
+  Pose start = Pose::Identity();
+  start.linear() = pad_frame(-along, across);
+  start.translation() = target + along * distance;
+  return start;
+}
+
+}  // namespace
 
 std::optional<EdgeFollower::Target> EdgeFollower::closest_unexplored(const Vec3& sensor_position) const {
   std::optional<Target> best;
@@ -211,7 +252,24 @@ EdgeFollowingMove EdgeFollower::next(const sim::RayCaster& object, const geometr
       start.translation() = end.position + end.direction * params_.follow_advance - normal * params_.back_off;
       move = press_or_jitter(object, start, "follow-edge");
       move.followed_edge = target->edge;
-    } else if (last_pad_) {
+    } else if (last_pad_ && periphery_) {
+      // End approach (EdgeFollowingParams::end_approach): along the peripheries' straight direction
+      // from outside the object, aiming end_inset inside the periphery, the pad's long axis across it.
+      const Vec3 normal = last_pad_->linear().col(2);  // into the object
+      const Vec3 along = end_sign_ * periphery_->direction;
+      end_sign_ = -end_sign_;
+      const Vec3 aim = periphery_->point + normal * params_.end_inset;
+      const Pose start = end_approach_start(aim, along, normal, 2.0 * params_.s_objmax);
+      const auto press =
+          sim::press_pad(layout_, start, object, 4.0 * params_.s_objmax, params_.target_compression);
+      if (press) {
+        Pose touch = press->T_world_pad;
+        touch.translation() -= touch.linear().col(2) * params_.back_off;
+        move = press_or_jitter(object, touch, "end-approach");
+      }
+      current_edge_ = -1;
+    }
+    if (!move.touched && !target && last_pad_) {
       // Slide-Along-Surface (§8.5): back off along (sensor centre - centroid), translate in a random
       // direction of the pad plane, approach along the pad normal.
       const Pose& pad = *last_pad_;

@@ -3,7 +3,8 @@
 //  - Approach: along a random direction through the approximate object centroid, the pad's contact
 //    plane perpendicular to the direction and facing the centroid, until contact.
 //  - Slide-Along-Surface: back off, translate by slide_distance in a random direction of the pad plane,
-//    approach again; repeated until an edge appears.
+//    approach again; repeated until an edge appears. With the periphery test on, an image whose edges
+//    were all contact peripheries leads to an end approach instead (EdgeFollowingParams::end_approach).
 //  - Follow: the unexplored end point of the cumulative edges closest to the sensor (the edge being
 //    followed first); back off, translate along the end point's direction, approach again; the end
 //    point is flagged explored.
@@ -47,6 +48,15 @@ struct EdgeFollowingParams {
   // smooth sides, so the follower circles there and rarely reaches a rim). >= 1: every edge (default;
   // `record --edge-max-rise X`).
   double edge_max_rise = 1.0;
+  // End approach (not in the thesis; project choice, docs/parts.md "Session 9"): when the last image's
+  // edges were all contact peripheries (a curved surface: a cylinder's, cone's or tube's side, whose
+  // peripheries run along the surface's straight direction) and no unexplored end point is left, the
+  // pad does not slide in a random direction but approaches along that direction, from outside the
+  // object, towards the line end_inset inside the periphery: it lands on the end face (a disc, an
+  // annulus, a rim) with its long axis across the rim, so the rim shows as a face ending at an edge,
+  // which is then followed. The two ends are taken in turn. Only acts when edge_max_rise < 1.
+  bool end_approach = true;
+  double end_inset = 0.01;  // m: how far inside the periphery (along the pad normal) the approach aims
 };
 
 // One step's motion, as executed (TRUE pad pose) and described.
@@ -92,6 +102,14 @@ class EdgeFollower {
   mapping::CumulativeEdges edges_;
   std::optional<geometry::Pose> last_pad_;  // true pose of the last touching move
   int current_edge_ = -1;
+  // The last image's longest contact periphery when the periphery test dropped every edge of it
+  // (end_approach): its mean point and principal direction (believed world frame).
+  struct Periphery {
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
+  };
+  std::optional<Periphery> periphery_;
+  double end_sign_ = 1.0;  // which end the next end approach goes to (alternates)
 };
 
 }  // namespace haptoscope::exploration

@@ -69,6 +69,7 @@ Status set_parts_param(PartsParams& params, const std::string& assignment) {
     if (!(v >= 0.0) || !std::isfinite(v))
       return make_error("", "parameter '" + name + "'", "expected a finite value >= 0, got " + value);
     params.regions.edge_max_rise = v;
+    params.regions.edge_max_rise_given = true;
     return ok_status();
   }
   return recognition::set_param(params.filter, assignment);

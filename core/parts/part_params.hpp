@@ -46,8 +46,13 @@ struct RegionParams {
   // keeps 79 % (rims) / 85 % (straight edges) of the true ones. >= 1 keeps every edge: the default,
   // because on sessions recorded without the test (the follower's default) dropping the edges
   // afterwards lowered the rates (measured: correct run-steps 126 vs 138 of 400); sessions recorded
-  // with `record --edge-max-rise X` are to be run with the same X (the follower saw those edges).
+  // with `record --edge-max-rise X` are to be run with the same X (the follower saw those edges):
+  // a session that stores the recorder's value (format 3, recording_params.edge_max_rise) replaces
+  // this one (parts/recording_params.hpp) unless edge_max_rise_given.
   double edge_max_rise = 1.0;
+  // Set by set_parts_param("part_edge_max_rise=X") (an explicit --set): the recording's value is then
+  // not used. Not part of the stored run's key (the value used is).
+  bool edge_max_rise_given = false;
 };
 
 // The exit strategy (§9.3.3).

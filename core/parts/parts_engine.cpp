@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/parts/parts_run_key.hpp"
+#include "core/parts/recording_params.hpp"
 #include "core/parts/regions.hpp"
 #include "core/sensor/edge_periphery.hpp"
 
@@ -149,7 +150,7 @@ void SessionEdgeReplay::mark_followed(const session::Step& step) {
 PartsEngineRun::PartsEngineRun(const session::Session& session, const PartsParams& params,
                                std::string part_set, Loader loader, bool geometry, Publish publish)
     : session_(session),
-      params_(params),
+      params_(with_recording_params(params, session.metadata)),  // the recorder's edge settings
       part_set_(std::move(part_set)),
       loader_(std::move(loader)),
       geometry_(geometry),

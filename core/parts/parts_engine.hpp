@@ -58,7 +58,9 @@ class PartsEngineRun final : public engine::MethodExtension {
   // Receives every step's view before the engine publishes that step's snapshot (optional).
   using Publish = std::function<void(std::shared_ptr<const PartsStepView>)>;
 
-  // `session` must outlive the run. `part_set`: part_set_identity() of the database file.
+  // `session` must outlive the run. `part_set`: part_set_identity() of the database file. `params`
+  // take the session's recorded edge settings (parts/recording_params.hpp: part_edge_max_rise from
+  // the recording unless given explicitly); params() returns what the run uses (and its key hashes).
   // `geometry`: fill PartsStepView's edges and region points (the viewer; the CLI does not need them).
   PartsEngineRun(const session::Session& session, const PartsParams& params, std::string part_set,
                  Loader loader, bool geometry, Publish publish = {});

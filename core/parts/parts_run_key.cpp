@@ -12,7 +12,9 @@ namespace {
 
 // A new member must be added to parts_params_json (else two runs differing in it share a key): these
 // sizes are what the JSON below covers.
-static_assert(sizeof(RegionParams) == 3 * sizeof(double) + 2 * sizeof(int),
+// RegionParams::edge_max_rise_given (a bool, padded to 8 bytes) is left out on purpose: the key hashes
+// the threshold used, wherever it came from (parts/recording_params.hpp).
+static_assert(sizeof(RegionParams) == 4 * sizeof(double) + 2 * sizeof(int),
               "RegionParams changed: update parts_params_json");
 static_assert(sizeof(ExitParams) == 3 * sizeof(double), "ExitParams changed: update parts_params_json");
 static_assert(sizeof(FittingParams) == 6 * sizeof(int) + 2 * sizeof(double),

@@ -4,18 +4,19 @@
 
 #include "core/engine/engine.hpp"
 #include "core/mapping/session_mapper.hpp"
+#include "core/parts/recording_params.hpp"
 #include "core/sensor/edge_periphery.hpp"
 #include "core/sensor/tactile_edges.hpp"
 
 namespace haptoscope::parts {
 
-Status run_parts_session(const session::Session& session, const PartDatabase& parts,
-                         const PartsParams& params, std::uint64_t seed,
-                         const std::function<void(const PartsSessionStep&)>& on_step,
+Status run_parts_session(const session::Session& session, const PartDatabase& parts, const PartsParams& given,
+                         std::uint64_t seed, const std::function<void(const PartsSessionStep&)>& on_step,
                          const std::atomic<bool>* cancel) {
   bool any_contact_sensor = false;
   for (const auto& s : session.sensors) any_contact_sensor = any_contact_sensor || s.used_for_contact;
   if (!any_contact_sensor) return make_error("session", "sensors", "no sensor is used for contact");
+  const PartsParams params = with_recording_params(given, session.metadata);  // the recorder's edges
   const recognition::RecognitionParams& rp = params.filter;
   // Mapped as the engine maps a session for the whole-object methods.
   mapping::SessionMapper mapper(session.sensors, engine::mapping_params_for(rp));

@@ -24,6 +24,7 @@ struct PartsSessionStep {
   PartsStepOutput out;
 };
 
+// `params` take the session's recorded edge settings (parts/recording_params.hpp).
 // Calls `on_step` after every step (in order). Fails for a session without Tactile Images of a
 // contact sensor; `cancel` stops between steps.
 [[nodiscard]] Status run_parts_session(const session::Session& session, const PartDatabase& parts,

@@ -60,6 +60,9 @@ Result<RecordSummary> record_edge_following(const RecordOptions& options, const 
   metadata.sensor_kind = sensor::to_string(pad_kind);
   metadata.movable = false;
   metadata.notes = options.notes;
+  // What a replay must know to see the edges the follower saw (docs/parts.md, "Recording parameters").
+  metadata.recording_params = {{"edge_max_rise", options.edge_max_rise},
+                               {"end_approach", options.end_approach ? 1.0 : 0.0}};
   const std::string& gt_mesh =
       options.recorded_mesh_path.empty() ? options.mesh_path : options.recorded_mesh_path;
   auto writer = session::SessionWriter::create(options.out_path, metadata, {layout}, object_name, gt_mesh,
@@ -77,6 +80,7 @@ Result<RecordSummary> record_edge_following(const RecordOptions& options, const 
   exploration::EdgeFollowingParams params;
   params.s_objmax = options.s_objmax;
   params.edge_max_rise = options.edge_max_rise;
+  params.end_approach = options.end_approach;
   exploration::EdgeFollower follower(sim_layout, params);
   const sensor::SensorModelParams sensor_model;
   geometry::Cloud believed_cloud;

@@ -47,6 +47,7 @@ struct RecordOptions {
   std::string notes;             // stored in the metadata (the command line, for example)
   RequestSource request_source;  // edge-following only: the recogniser's requests (see RequestSource)
   double edge_max_rise = 1.0;    // edge-following only: EdgeFollowingParams::edge_max_rise (>= 1: off)
+  bool end_approach = true;      // edge-following only: EdgeFollowingParams::end_approach
 };
 
 struct StepReport {

@@ -1,5 +1,6 @@
 #include "core/session/session_checks.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -42,6 +43,26 @@ std::optional<Problem> check_metadata(const SessionMetadata& m) {
                                    {&m.sensor_kind, "sensor_kind"},
                                    {&m.notes, "notes"}}) {
     if (auto p = check_text(*text, std::string("metadata.") + name)) return p;
+  }
+  if (m.recording_params.size() > kMaxRecordingParams)
+    return Problem{"recording_params", std::to_string(m.recording_params.size()) + " rows, at most " +
+                                           std::to_string(kMaxRecordingParams)};
+  std::set<std::string> names;
+  for (const RecordingParam& p : m.recording_params) {
+    const bool valid_name = !p.name.empty() && p.name.size() <= kMaxRecordingParamName &&
+                            std::all_of(p.name.begin(), p.name.end(), [](char c) {
+                              return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+                            });
+    std::string quoted = "'";
+    quoted.append(p.name, 0, std::min(p.name.size(), kMaxRecordingParamName));
+    quoted += "'";
+    if (!valid_name)
+      return Problem{
+          "recording_params.name",
+          quoted + ": expected 1-" + std::to_string(kMaxRecordingParamName) + " characters of a-z, 0-9, _"};
+    if (!names.insert(p.name).second) return Problem{"recording_params.name", quoted + " appears twice"};
+    if (!std::isfinite(p.value))
+      return Problem{"recording_params.value (" + p.name + ")", "expected a finite number"};
   }
   return std::nullopt;
 }

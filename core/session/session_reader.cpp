@@ -143,6 +143,41 @@ class Reader {
     return m;
   }
 
+  // Format 3: the recorder-side settings (FORMAT.md "recording_params"), ordered by name.
+  Result<std::vector<RecordingParam>> recording_params() const {
+    auto s = prepare("SELECT name, value FROM recording_params ORDER BY name", "recording_params");
+    if (!s) return s.error();
+    std::vector<RecordingParam> out;
+    for (;;) {
+      auto has = next(*s, "recording_params");
+      if (!has) return has.error();
+      if (!*has) break;
+      if (out.size() >= detail::kMaxRecordingParams)
+        return error("recording_params",
+                     "more than " + std::to_string(detail::kMaxRecordingParams) + " rows");
+      Row row(s->get(), "recording_params");
+      auto name = row.text(0);
+      if (!name) return type_error(row.field("name"), "TEXT");
+      auto value = row.real(1);
+      if (!value) return type_error(row.field("value") + " (" + name->substr(0, 64) + ")", "REAL");
+      out.push_back({std::move(*name), *value});
+    }
+    return out;
+  }
+
+  // metadata() plus, from format 3 on, recording_params() (checked as the writer checks them).
+  Result<SessionMetadata> metadata_of_format(int format_version) const {
+    auto m = metadata();
+    if (!m) return m.error();
+    if (format_version >= 3) {
+      auto params = recording_params();
+      if (!params) return params.error();
+      m->recording_params = std::move(*params);
+      if (auto p = detail::check_metadata(*m)) return problem(*p);
+    }
+    return m;
+  }
+
   Result<std::vector<SensorLayout>> sensors() const {
     auto s = prepare(
         "SELECT id, name, \"rows\", cols, pitch_row, pitch_col, foam_thickness, e_max, sensel_xy, gain, "
@@ -413,7 +448,7 @@ Result<Session> read_session(const std::string& path) {
   Session session;
   session.path = path;
   session.format_version = opened->format_version;
-  auto metadata = reader.metadata();
+  auto metadata = reader.metadata_of_format(opened->format_version);
   if (!metadata) return metadata.error();
   session.metadata = std::move(*metadata);
   auto sensors = reader.sensors();
@@ -444,7 +479,7 @@ Result<SessionSummary> read_session_summary(const std::string& path) {
   SessionSummary summary;
   summary.path = path;
   summary.format_version = opened->format_version;
-  auto metadata = reader.metadata();
+  auto metadata = reader.metadata_of_format(opened->format_version);
   if (!metadata) return metadata.error();
   summary.metadata = std::move(*metadata);
   auto sensors = reader.sensors();

@@ -161,6 +161,18 @@ INSERT INTO annotation_labels VALUES
   ('image', 'saturated', 1, 'sensels past the peak of the signal curve');
 )sql";
 
+// Format version 3 adds the recorder-side settings that shaped the measurements (FORMAT.md
+// "recording_params"), written with the metadata; append-only like every measurement table.
+constexpr const char* kRecordingParamsSchemaSql = R"sql(
+CREATE TABLE recording_params(
+  name TEXT PRIMARY KEY,
+  value REAL NOT NULL
+) STRICT;
+CREATE TRIGGER recording_params_append_only_u BEFORE UPDATE ON recording_params BEGIN SELECT RAISE(ABORT, 'recording_params is append-only'); END;
+CREATE TRIGGER recording_params_append_only_d BEFORE DELETE ON recording_params BEGIN SELECT RAISE(ABORT, 'recording_params is append-only'); END;
+)sql";
+
+constexpr std::array<std::string_view, 2> kRecordingParamsColumns = {"name", "value"};
 constexpr std::array<std::string_view, 4> kAnnLabelsColumns = {"kind", "label", "builtin", "description"};
 constexpr std::array<std::string_view, 2> kAnnGtObjectColumns = {"id", "object"};
 constexpr std::array<std::string_view, 2> kAnnGtPosesColumns = {"step", "T_world_object"};
@@ -201,7 +213,7 @@ constexpr std::array<std::string_view, 6> kResultsColumns = {"method", "params_h
 constexpr std::array<std::string_view, 6> kAnnotationsColumns = {"id",        "kind",    "step",
                                                                  "sensor_id", "payload", "created_utc"};
 
-constexpr std::array<TableSpec, 18> kTables = {{
+constexpr std::array<TableSpec, 19> kTables = {{
     {"metadata", kMetadataColumns},
     {"sensors", kSensorsColumns},
     {"steps", kStepsColumns},
@@ -221,10 +233,13 @@ constexpr std::array<TableSpec, 18> kTables = {{
     {"annotation_notes", kAnnNotesColumns},
     {"annotation_bookmarks", kAnnBookmarksColumns},
     {"annotation_history", kAnnHistoryColumns},
+    // format 3
+    {"recording_params", kRecordingParamsColumns},
 }};
 constexpr std::size_t kFormat1Tables = 9;
+constexpr std::size_t kFormat2Tables = 18;
 
-const std::string kFullSchemaSql = std::string(kSchemaSql) + kAnnotationSchemaSql;
+const std::string kFullSchemaSql = std::string(kSchemaSql) + kAnnotationSchemaSql + kRecordingParamsSchemaSql;
 
 }  // namespace
 
@@ -233,12 +248,13 @@ const char* schema_sql() { return kFullSchemaSql.c_str(); }
 const char* annotation_schema_sql() { return kAnnotationSchemaSql; }
 
 std::span<const TableSpec> schema_tables(int format_version) {
-  return format_version >= 2 ? std::span<const TableSpec>(kTables)
-                             : std::span<const TableSpec>(kTables).first(kFormat1Tables);
+  const std::span<const TableSpec> all(kTables);
+  if (format_version >= 3) return all;
+  return all.first(format_version >= 2 ? kFormat2Tables : kFormat1Tables);
 }
 
 std::span<const TableSpec> annotation_tables() {
-  return std::span<const TableSpec>(kTables).subspan(kFormat1Tables);
+  return std::span<const TableSpec>(kTables).subspan(kFormat1Tables, kFormat2Tables - kFormat1Tables);
 }
 
 }  // namespace haptoscope::session::detail

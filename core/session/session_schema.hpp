@@ -21,7 +21,7 @@ struct TableSpec {
 // write (core/annotation).
 [[nodiscard]] const char* annotation_schema_sql();
 
-// Every table of `format_version` (1 or 2) with the columns the reader relies on.
+// Every table of `format_version` (1, 2 or 3) with the columns the reader relies on.
 [[nodiscard]] std::span<const TableSpec> schema_tables(int format_version);
 
 // The annotation tables (format 2) with their columns.

@@ -14,7 +14,7 @@
 
 namespace haptoscope::session {
 
-inline constexpr int kFormatVersion = 2;           // PRAGMA user_version (2: annotation tables)
+inline constexpr int kFormatVersion = 3;  // PRAGMA user_version (2: annotation tables, 3: recording_params)
 inline constexpr int kApplicationId = 0x48415054;  // PRAGMA application_id, "HAPT"
 
 class SessionWriter {

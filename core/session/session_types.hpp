@@ -4,13 +4,23 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/geometry/pose.hpp"
 #include "core/sensor/sensor_types.hpp"
 
 namespace haptoscope::session {
+
+// A recorder-side setting that shaped the measurements (format 3, table `recording_params`), e.g. the
+// edge follower's contact-periphery threshold `edge_max_rise` (docs/parts.md): what a later replay of
+// the session needs to see the data as the recorder saw it. Name: 1-64 of [a-z0-9_], unique; value finite.
+struct RecordingParam {
+  std::string name;
+  double value = 0.0;
+};
 
 struct SessionMetadata {
   std::string created_utc;   // ISO 8601, e.g. 2026-12-13T04:41:07Z
@@ -22,7 +32,15 @@ struct SessionMetadata {
   std::string sensor_kind;   // standard | hi-res
   bool movable = false;      // the object may move between steps (METHOD.md §7)
   std::string notes;         // free text (the command line that recorded it, for simulations)
+  std::vector<RecordingParam> recording_params;  // format 3; empty in format 1/2 files (none stored)
 };
+
+// The value of recording parameter `name`, if the session stores it.
+[[nodiscard]] inline std::optional<double> recording_param(const SessionMetadata& m, std::string_view name) {
+  for (const RecordingParam& p : m.recording_params)
+    if (p.name == name) return p.value;
+  return std::nullopt;
+}
 
 using sensor::SensorLayout;
 using sensor::SignalCurve;
@@ -49,7 +67,7 @@ struct GroundTruth {
   std::string object;                          // object name
   std::string mesh_path;                       // mesh the simulator used (as given on the command line)
   std::vector<geometry::Pose> T_world_object;  // one per step, same order as Session::steps
-  std::vector<geometry::Pose> T_world_eef;     // true wrist pose per step (the believed one has the EEF error)
+  std::vector<geometry::Pose> T_world_eef;  // true wrist pose per step (the believed one has the EEF error)
 };
 
 // What the writer stores as ground truth for one step.

@@ -235,6 +235,15 @@ Status write_header(sqlite3* db, const std::string& path, const SessionMetadata&
   meta.bind_text(9, m.notes);
   if (meta.step() != SQLITE_DONE) return fail("cannot insert metadata");
 
+  Statement param(db, "INSERT INTO recording_params(name, value) VALUES (?1, ?2)");
+  if (!param.valid()) return fail("cannot prepare recording_params insert");
+  for (const RecordingParam& p : m.recording_params) {
+    param.bind_text(1, p.name);
+    param.bind_double(2, p.value);
+    if (param.step() != SQLITE_DONE) return fail("cannot insert recording_params " + p.name);
+    param.reset();
+  }
+
   Statement sensor(
       db,
       "INSERT INTO sensors(id, name, \"rows\", cols, pitch_row, pitch_col, foam_thickness, e_max, "

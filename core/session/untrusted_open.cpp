@@ -162,7 +162,9 @@ Result<int> check_opened(sqlite3* db, const std::string& path) {
                           std::to_string(kFormatVersion) + ")");
   // Migration policy (FORMAT.md): format 2 only adds the annotation tables, so a format 1 file is
   // read as it is (no annotations); core/annotation adds the tables on the first annotation write.
-  static_assert(kFormatVersion == 2, "a new format needs its migration rule here");
+  // Format 3 only adds recording_params: a format 1/2 file is read as it is (none stored, the
+  // readers' defaults apply); nothing adds the table to an old file (it describes the recording).
+  static_assert(kFormatVersion == 3, "a new format needs its migration rule here");
   const int v = static_cast<int>(*version);
   if (Status s = check_schema(db, path, v); !s) return s.error();
   return v;

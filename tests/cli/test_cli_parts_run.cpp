@@ -246,6 +246,50 @@ TEST_F(CliPartsRunTest, RunMethodPartsStoresItsResultsAndAReRunReadsThem) {
   EXPECT_NE(back.err.find("results: cached in"), std::string::npos) << back.err;
 }
 
+TEST_F(CliPartsRunTest, TheRecordingsEdgeThresholdIsStoredAndRunUsesIt) {
+  // record --edge-max-rise stores the follower's threshold in the session (format 3,
+  // recording_params); run --method parts replays the edges with it unless --set gives another.
+  const std::string rise = (dir_ / "rise.hsession").string();
+  CommandRun r = run("record --mesh " + (dir_ / "meshes" / "cube.obj").string() +
+                     " --units mm --preset ground --strategy edge-following --steps 6 --seed 3 "
+                     "--pose 0.01,-0.02,0.015,0.3,0.2,0.1 --edge-max-rise 0.05 --out " +
+                     rise);
+  ASSERT_EQ(r.exit_code, 0) << r.output << r.err;
+  r = run("session info " + rise + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output << r.err;
+  const nlohmann::json info = nlohmann::json::parse(r.output);
+  EXPECT_EQ(info["format_version"], 3);
+  EXPECT_DOUBLE_EQ(info["recording_params"]["edge_max_rise"].get<double>(), 0.05);
+  r = run("session info " + rise);
+  EXPECT_NE(r.output.find("edge_max_rise=0.05"), std::string::npos) << r.output;
+
+  const std::string cmd = "run " + rise + " --db " + db() + " --method parts" + std::string(kLight);
+  const CommandRun recorded = run(cmd + " --json");
+  ASSERT_EQ(recorded.exit_code, 0) << recorded.err;
+  const nlohmann::json a = nlohmann::json::parse(recorded.output);
+  EXPECT_DOUBLE_EQ(a["edges"]["part_edge_max_rise"].get<double>(), 0.05);
+  EXPECT_EQ(a["edges"]["source"], "recording");
+  EXPECT_NE(recorded.err.find("results: stored in"), std::string::npos) << recorded.err;
+  // Giving the same value by hand is the same run (the key hashes the value used): served stored.
+  const CommandRun same = run(cmd + " --json --set part_edge_max_rise=0.05");
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  EXPECT_EQ(nlohmann::json::parse(same.output)["edges"]["source"], "set");
+  EXPECT_NE(same.err.find("results: cached in"), std::string::npos) << same.err;
+  // An explicit other value wins: another run, computed.
+  const CommandRun off = run(cmd + " --json --set part_edge_max_rise=1");
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  const nlohmann::json b = nlohmann::json::parse(off.output);
+  EXPECT_DOUBLE_EQ(b["edges"]["part_edge_max_rise"].get<double>(), 1.0);
+  EXPECT_EQ(b["edges"]["source"], "set");
+  EXPECT_NE(off.err.find("results: stored in"), std::string::npos) << off.err;
+  // The text header says it too.
+  const CommandRun text = run(cmd + " --top 1");
+  EXPECT_NE(text.output.find("edges: part_edge_max_rise 0.05 (recording)"), std::string::npos) << text.output;
+  // The suite's session was recorded without --edge-max-rise: it stores the follower's "off" (1).
+  r = run("session info " + session() + " --json");
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.output)["recording_params"]["edge_max_rise"].get<double>(), 1.0);
+}
+
 TEST_F(CliPartsRunTest, EvalRunsMethodPartsToo) {
   // Refused before session 7; eval --method parts now runs (tests/cli/test_cli_eval_parts.cpp).
   const CommandRun r =
