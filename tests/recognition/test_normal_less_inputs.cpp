@@ -58,7 +58,7 @@ TEST(NormalLessInputs, EveryRegistrationGeometricWithEstimatedNormalsFindsTheObj
 
 // The movable method at its defaults (geometric_registrations_movable > 0) on one step of a noiseless
 // full-object PC_new,t without normals: hypotheses, the right object on top within 1 cm (§11; a new
-// hypothesis is a triplet registration without ICP: 2.5 mm blocks, 4.0 mm mug at r9's stream).
+// hypothesis is a triplet registration without ICP: 2.5-4.0 mm at the r9 / r10 test streams).
 TEST(NormalLessInputs, MovableMethodAtDefaultsRecognisesANoiselessFullObject) {
   const RecognitionParams params;  // the defaults, as `haptoscope run` uses them
   ASSERT_GT(params.geometric_registrations_movable, 0) << "the defaults use the geometric candidates";
