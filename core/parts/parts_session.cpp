@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "core/engine/engine.hpp"
+#include "core/engine/session_params.hpp"
 #include "core/mapping/session_mapper.hpp"
 #include "core/parts/recording_params.hpp"
 #include "core/sensor/edge_periphery.hpp"
@@ -16,7 +17,11 @@ Status run_parts_session(const session::Session& session, const PartDatabase& pa
   bool any_contact_sensor = false;
   for (const auto& s : session.sensors) any_contact_sensor = any_contact_sensor || s.used_for_contact;
   if (!any_contact_sensor) return make_error("session", "sensors", "no sensor is used for contact");
-  const PartsParams params = with_recording_params(given, session.metadata);  // the recorder's edges
+  PartsParams params = with_recording_params(given, session.metadata);  // the recorder's edges
+  // The filter runs with the engine's effective parameters (session-dependent defaults resolved,
+  // engine/session_params.hpp): its random streams derive from their hash, so this run equals the
+  // engine's (`run --method parts`, PartsEngineRun) step for step.
+  params.filter = engine::effective_params(params.filter, recognition::Method::parts, session.metadata);
   const recognition::RecognitionParams& rp = params.filter;
   // Mapped as the engine maps a session for the whole-object methods.
   mapping::SessionMapper mapper(session.sensors, engine::mapping_params_for(rp));

@@ -24,7 +24,8 @@ struct PartsSessionStep {
   PartsStepOutput out;
 };
 
-// `params` take the session's recorded edge settings (parts/recording_params.hpp).
+// `params` take the session's recorded edge settings (parts/recording_params.hpp) and, as in the
+// engine, params.filter its effective values (engine::effective_params, e.g. sigma_eef -1 -> 0).
 // Calls `on_step` after every step (in order). Fails for a session without Tactile Images of a
 // contact sensor; `cancel` stops between steps.
 [[nodiscard]] Status run_parts_session(const session::Session& session, const PartDatabase& parts,
