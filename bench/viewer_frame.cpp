@@ -27,7 +27,8 @@
 // again) is printed beside.
 // Usage: bench_viewer_frame [OBJECT] [--full-quality] [--play N] (default hex_nut; an asset name from
 // assets/manifest.json; --play N: only play the cached steps N times, printing wall and CPU time, for perf;
-// --idle N: only draw N frames of the last step with nothing changed, the same figures)
+// --idle N: only draw N frames of the last step with nothing changed, the same figures; --all-backgrounds:
+// draw every window background, as before session 9 (widgets/covered_backgrounds.hpp), for the A/B)
 
 #include <GL/glew.h>  // glFinish (GL/osmesa.h stays in osmesa_context.cpp)
 #include <imgui.h>
@@ -83,6 +84,8 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, p * (v.size() - 1) + 0.5))];
 }
 
+bool draw_all_backgrounds = false;  // --all-backgrounds: every window background drawn (the A/B)
+
 // One viewer: model, UI state, ImGui frames into the OSMesa buffer.
 struct Viewer {
   widgets::ViewerModel model;
@@ -94,6 +97,8 @@ struct Viewer {
   std::condition_variable wake;
   bool woken = false;
   int frames_since_input = widgets::kFramesAfterInput;  // no input yet
+  bool all_backgrounds = draw_all_backgrounds;
+  widgets::CoveredBackgrounds backgrounds;  // the last frame's (widgets/covered_backgrounds.hpp)
   explicit Viewer(bool progressive) {
     ui.headless = true;
     ui.progressive_scene = progressive;  // as the GLFW viewer (scene_detail.hpp), unless --full-quality
@@ -110,7 +115,7 @@ struct Viewer {
     const auto t0 = Clock::now();
     widgets::begin_imgui_frame();
     (void)widgets::draw_viewer_frame(model, ui);
-    widgets::end_imgui_frame(kWidth, kHeight);
+    backgrounds = widgets::end_imgui_frame(kWidth, kHeight, !all_backgrounds);
     glFinish();
     return ms_since(t0);
   }
@@ -286,6 +291,8 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--play" && i + 1 < argc)
       play_only = std::atoi(argv[++i]);
+    else if (a == "--all-backgrounds")
+      draw_all_backgrounds = true;
     else if (a == "--idle" && i + 1 < argc)
       idle_only = std::atoi(argv[++i]);
     else if (a == "--full-quality")
@@ -349,6 +356,9 @@ int main(int argc, char** argv) {
                                 : "engine idle, last step (nothing rebuilt)",
                   t);
       print_times("  CPU time of those frames (all threads)", cpu);
+      std::printf("  window backgrounds left out or reduced: %d of %d draw lists%s\n",
+                  warm->backgrounds.dropped, warm->backgrounds.windows,
+                  draw_all_backgrounds ? " (--all-backgrounds)" : "");
       warm.reset();
       widgets::shutdown_gl_renderer();
       widgets::destroy_imgui_context();

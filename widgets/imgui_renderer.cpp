@@ -4,6 +4,7 @@
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
@@ -66,14 +67,26 @@ void begin_imgui_frame() {
   ImGui::NewFrame();
 }
 
-void end_imgui_frame(int framebuffer_width, int framebuffer_height) {
+CoveredBackgrounds end_imgui_frame(int framebuffer_width, int framebuffer_height,
+                                   bool skip_covered_backgrounds) {
   ImGui::Render();
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, framebuffer_width, framebuffer_height);
   glDisable(GL_SCISSOR_TEST);
-  glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
+  // Cleared to the window background (opaque): what no window covers looks like an empty window, and a
+  // background that only repaints this colour is left out (covered_backgrounds.hpp).
+  const ImU32 background = ImGui::GetColorU32(ImGuiCol_WindowBg);
+  glClearColor(static_cast<float>(background >> IM_COL32_R_SHIFT & 0xFF) / 255.0f,
+               static_cast<float>(background >> IM_COL32_G_SHIFT & 0xFF) / 255.0f,
+               static_cast<float>(background >> IM_COL32_B_SHIFT & 0xFF) / 255.0f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  ImDrawData* draw_data = ImGui::GetDrawData();
+  CoveredBackgrounds skipped;
+  static const bool all_backgrounds = std::getenv("HAPTOSCOPE_ALL_BACKGROUNDS") != nullptr;  // A/B, tests
+  if (skip_covered_backgrounds && !all_backgrounds)
+    skipped = drop_backgrounds_over_clear(*draw_data, background);
+  ImGui_ImplOpenGL3_RenderDrawData(draw_data);
+  return skipped;
 }
 
 std::vector<std::uint8_t> read_framebuffer_rgba(int width, int height) {

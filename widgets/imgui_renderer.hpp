@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/common/result.hpp"
+#include "widgets/covered_backgrounds.hpp"
 
 namespace haptoscope::widgets {
 
@@ -23,7 +24,11 @@ void destroy_imgui_context();
 [[nodiscard]] Status init_gl_renderer();
 void shutdown_gl_renderer();
 void begin_imgui_frame();
-void end_imgui_frame(int framebuffer_width, int framebuffer_height);
+// Renders the frame into the default framebuffer; window backgrounds that would only repaint the clear
+// colour are left out (an identical image, fewer shaded fragments on llvmpipe) unless told not to or
+// HAPTOSCOPE_ALL_BACKGROUNDS is set in the environment (for A/B runs and the identity test).
+CoveredBackgrounds end_imgui_frame(int framebuffer_width, int framebuffer_height,
+                                   bool skip_covered_backgrounds = true);
 // The default framebuffer as RGBA rows, top row first.
 [[nodiscard]] std::vector<std::uint8_t> read_framebuffer_rgba(int width, int height);
 

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,7 @@
 #include "widgets/annotation_sections.hpp"
 #include "widgets/colormap.hpp"
 #include "widgets/colour_bar_labels.hpp"
+#include "widgets/heatmap_texture.hpp"
 #include "widgets/panel.hpp"
 #include "widgets/tactile_annotations.hpp"
 #include "widgets/tactile_edges_overlay.hpp"
@@ -34,8 +37,9 @@ struct DrawnPad {
 
 struct TactilePanelState {
   std::vector<DrawnPad> drawn;
-  float bar_width = 0;               // the colour bar's width in the last frame
-  std::vector<BarLabel> bar_labels;  // its tick labels
+  float bar_width = 0;                                      // the colour bar's width in the last frame
+  std::vector<BarLabel> bar_labels;                         // its tick labels
+  std::map<int, std::unique_ptr<HeatmapTexture>> heatmaps;  // by sensor id
 };
 
 struct SenselReading {
@@ -98,9 +102,10 @@ std::string pad_title(const sensor::SensorLayout& layout) {
   return layout.name + (layout.used_for_contact ? "" : " (free space only)");
 }
 
-// One pad's heatmap; returns true when the mouse is over a sensel (readout filled in).
+// One pad's heatmap, a texture (heatmap_texture.hpp: re-made only when the image, the threshold or the
+// layout changed), with the hover readout and the hovered sensel's frame drawn over it.
 void draw_heatmap(const sensor::SensorLayout& layout, const sensor::TactileImage& image,
-                  double contact_threshold, float cell, float scale) {
+                  double contact_threshold, float cell, float scale, HeatmapTexture& texture) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p = ImGui::GetCursorScreenPos();
   const float w = cell * layout.cols, h = cell * layout.rows;
@@ -108,16 +113,28 @@ void draw_heatmap(const sensor::SensorLayout& layout, const sensor::TactileImage
                          ImVec2(std::max(1.0f, w), std::max(1.0f, h)));
   const bool hovered = ImGui::IsItemHovered();
   const ImVec2 mouse = ImGui::GetIO().MousePos;
-  const int n = layout.rows * layout.cols;
-  for (int j = 0; j < n && j < static_cast<int>(image.signals.size()); ++j) {
-    const int row = j / layout.cols, col = j % layout.cols;
+  const int n = std::min(layout.rows * layout.cols, static_cast<int>(image.signals.size()));
+  HeatmapInput in;
+  in.x = p.x;
+  in.y = p.y;
+  in.cell = cell;
+  in.rows = layout.rows;
+  in.cols = layout.cols;
+  in.outline_width = std::max(1.0f, scale);
+  in.fill.resize(static_cast<std::size_t>(std::max(0, n)));
+  in.outlined.resize(in.fill.size());
+  for (int j = 0; j < n; ++j) {
     const SenselReading r = read_sensel(layout, image, j, contact_threshold);
-    const ImVec2 a(p.x + col * cell, p.y + row * cell), b(a.x + cell, a.y + cell);
-    dl->AddRectFilled(a, b, to_imgui(viridis(r.compression / layout.foam_thickness)));
-    if (r.contact)
-      dl->AddRect(ImVec2(a.x + 1, a.y + 1), ImVec2(b.x - 1, b.y - 1), IM_COL32(255, 255, 255, 255), 0.0f, 0,
-                  std::max(1.0f, scale));
-    if (hovered && mouse.x >= a.x && mouse.x < b.x && mouse.y >= a.y && mouse.y < b.y) {
+    in.fill[static_cast<std::size_t>(j)] = to_imgui(viridis(r.compression / layout.foam_thickness));
+    in.outlined[static_cast<std::size_t>(j)] = r.contact;
+  }
+  texture.draw(dl, in);
+  if (hovered) {
+    const int col = static_cast<int>((mouse.x - p.x) / cell), row = static_cast<int>((mouse.y - p.y) / cell);
+    const int j = row * layout.cols + col;
+    if (col >= 0 && col < layout.cols && row >= 0 && row < layout.rows && j < n) {
+      const SenselReading r = read_sensel(layout, image, j, contact_threshold);
+      const ImVec2 a(p.x + col * cell, p.y + row * cell), b(a.x + cell, a.y + cell);
       ImGui::SetTooltip(
           "%s sensel %d (row %d, col %d)\nsignal e = %.3f (e_max %.2f)\ncompression %.2f mm, height "
           "z* = %.2f mm (Eq 3.1)\n%s",
@@ -187,7 +204,9 @@ void draw_tactile_panel(PanelContext& ctx) {
     ImGui::TextUnformatted(pad_title(*layout).c_str());
     const ImVec2 corner = ImGui::GetCursorScreenPos();
     state.drawn.push_back({layout->id, layout->rows, layout->cols, corner.x, corner.y, cell});
-    draw_heatmap(*layout, image, threshold, cell, ctx.ui.scale);
+    auto& heatmap = state.heatmaps[layout->id];
+    if (!heatmap) heatmap = std::make_unique<HeatmapTexture>();
+    draw_heatmap(*layout, image, threshold, cell, ctx.ui.scale, *heatmap);
     annotate_tactile_pad(ctx, *layout, step.index, corner, cell);  // masks, image labels
     draw_tactile_edges(ctx, *layout, image, corner, cell);
     ImGui::EndGroup();
