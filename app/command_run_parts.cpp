@@ -18,6 +18,7 @@
 #include "core/database/database.hpp"
 #include "core/database/part_store.hpp"
 #include "core/engine/engine.hpp"
+#include "core/engine/session_params.hpp"
 #include "core/parts/part_database.hpp"
 #include "core/parts/parts_engine.hpp"
 #include "core/parts/parts_run_key.hpp"
@@ -195,6 +196,9 @@ int run_run_parts(const std::vector<std::string>& args) {
   const std::uint64_t run_seed = seed.value_or(session->metadata.seed);
   const bool has_gt = session->has_ground_truth;
   if (Status s = engine::check_compatible(*session, *db, params.filter); !s) return fail(s.error().message);
+  // The filter parameters the engine runs (and seeds the region filters from): defaults resolved.
+  const recognition::RecognitionParams filter =
+      engine::effective_params(params.filter, recognition::Method::parts, session->metadata);
 
   auto run = std::make_shared<parts::PartsEngineRun>(
       *session, params, *part_set,
@@ -216,7 +220,7 @@ int run_run_parts(const std::vector<std::string>& args) {
     std::printf("session %s: %zu steps, ground truth %s\n", session_path.c_str(), session->steps.size(),
                 has_gt ? session->ground_truth.object.c_str() : "(none)");
     std::printf("method parts, filter params hash %s, seed %llu, database %s (%zu objects, %zu parts)\n",
-                recognition::params_hash(params.filter).c_str(), static_cast<unsigned long long>(run_seed),
+                recognition::params_hash(filter).c_str(), static_cast<unsigned long long>(run_seed),
                 db_path->c_str(), db->objects.size(), part_summary->rows.size());
     std::printf("edges: part_edge_max_rise %g (%s)\n", run->params().regions.edge_max_rise,
                 parts::to_string(parts::edge_max_rise_source(params, session->metadata)));
@@ -253,8 +257,8 @@ int run_run_parts(const std::vector<std::string>& args) {
     nlohmann::ordered_json j;
     j["session"] = session_path;
     j["method"] = "parts";
-    j["params"] = nlohmann::ordered_json::parse(recognition::params_to_json(params.filter));
-    j["params_hash"] = recognition::params_hash(params.filter);
+    j["params"] = nlohmann::ordered_json::parse(recognition::params_to_json(filter));
+    j["params_hash"] = recognition::params_hash(filter);
     j["edges"] = {{"part_edge_max_rise", run->params().regions.edge_max_rise},
                   {"source", parts::to_string(parts::edge_max_rise_source(params, session->metadata))}};
     j["steps"] = std::move(steps);

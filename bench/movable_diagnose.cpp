@@ -33,6 +33,7 @@
 #include "core/database/database.hpp"
 #include "core/engine/engine.hpp"
 #include "core/engine/metrics.hpp"
+#include "core/engine/session_params.hpp"
 #include "core/geometry/voxel_grid.hpp"
 #include "core/mapping/contact_normals.hpp"
 #include "core/mapping/session_mapper.hpp"
@@ -249,8 +250,11 @@ int code_index(char c) {
 void run(const Session& s, const database::Database& db, const recognition::RecognitionParams& params) {
   const auto& gt = s.ts.session.ground_truth.T_world_object;
   const database::DatabaseObject& o = db.objects[static_cast<std::size_t>(s.ts.object)];
-  auto rec = recognition::make_recognizer(recognition::Method::bricpsf_movable, db, params,
-                                          s.ts.session.metadata.seed);
+  // As the engine runs it: the session-dependent defaults resolved (engine/session_params.hpp).
+  auto rec = recognition::make_recognizer(
+      recognition::Method::bricpsf_movable, db,
+      engine::effective_params(params, recognition::Method::bricpsf_movable, s.ts.session.metadata),
+      s.ts.session.metadata.seed);
   std::printf(
       "  run: step | top1 object w wt_cont age moved(mm) turned(deg) | true: rank n(true) w wt_cont pen age "
       "moved turned pose(mm) ADD-S(mm) map-align(mm) mapN\n");

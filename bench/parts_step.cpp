@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/engine/engine.hpp"
+#include "core/engine/session_params.hpp"
 #include "core/mapping/session_mapper.hpp"
 #include "core/parts/part_params.hpp"
 #include "core/parts/parts_session.hpp"
@@ -79,7 +80,9 @@ int main(int argc, char** argv) {
   if (!st) return std::fprintf(stderr, "%s\n", st.error().message.c_str()), 1;
 
   // Baseline: the whole-object BRICPSF step on the same maps.
-  const recognition::RecognitionParams rp;
+  // As the engine runs `--method bricpsf` on this session (sigma_eef from the session's preset).
+  const recognition::RecognitionParams rp = engine::effective_params(
+      recognition::RecognitionParams{}, recognition::Method::bricpsf, session->metadata);
   const auto maps = mapping::map_session(*session, engine::mapping_params_for(rp));
   const auto part_maps = mapping::map_session(*session, engine::mapping_params_for(params.filter));
   std::vector<double> free_parts, free_base;

@@ -3,7 +3,7 @@
 # (SYSTEM, as in core/features; the per-component library files, not ${PCL_LIBRARIES}).
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search registration)
 haptoscope_bench(recognition_step
-  DEPS haptoscope_recognition haptoscope_database haptoscope_mapping haptoscope_recording haptoscope_session
+  DEPS haptoscope_recognition haptoscope_engine haptoscope_database haptoscope_mapping haptoscope_recording haptoscope_session
        haptoscope_assets)
 set(bench_pcl_dirs ${PCL_INCLUDE_DIRS})
 list(FILTER bench_pcl_dirs INCLUDE REGEX "pcl")

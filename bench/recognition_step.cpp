@@ -50,6 +50,7 @@
 #include "core/assets/manifest.hpp"
 #include "core/database/database.hpp"
 #include "core/database/database_build.hpp"
+#include "core/engine/session_params.hpp"
 #include "core/mapping/session_mapper.hpp"
 #include "core/recognition/hypothesis_ops.hpp"
 #include "core/recognition/mapping_params_for.hpp"
@@ -534,6 +535,8 @@ int main(int argc, char** argv) {
               session_path.c_str(), session->metadata.object.c_str(), session->metadata.preset.c_str(),
               session->metadata.strategy.c_str(), session->steps.size(), valid,
               static_cast<unsigned long long>(session->metadata.seed), steps);
+  // As the engine (`haptoscope run`): the session-dependent defaults resolved (sigma_eef from the preset).
+  params = engine::effective_params(params, recognition::Method::bricpsf, session->metadata);
 
   std::printf(
       "parameters: np = %d, N = %d, R = %d, W = %d, free space %s, ICP at most %d iterations, stop at %.3g "
