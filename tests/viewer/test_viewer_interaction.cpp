@@ -6,6 +6,7 @@
 // the step, selection and parameters the image shows.
 
 #include "core/session/results_store.hpp"
+#include "tests/viewer/stored_run_key.hpp"
 #include "tests/viewer/viewer_test_support.hpp"
 
 namespace haptoscope::viewer_test {
@@ -109,7 +110,7 @@ TEST(ViewerInteraction, EditingAParameterReRunsAndStoresTheNewResults) {
   // The re-run finished and its results arrived: a complete run under the new hash is in the session,
   // and there was none in the shared copy the scratch session came from.
   const std::string method = after["method"].get<std::string>();
-  const std::string hash = after["params_hash"].get<std::string>();
+  const std::string hash = stored_params_hash(session, after);  // the engine's key (effective parameters)
   auto untouched = session::load_results((data_dir() / "box.hsession").string(), method, hash);
   ASSERT_TRUE(untouched) << untouched.error().message;
   EXPECT_FALSE(untouched->has_value()) << "the shared session already had this run";

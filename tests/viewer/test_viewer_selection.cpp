@@ -10,6 +10,7 @@
 #include "core/database/database.hpp"
 #include "core/session/results_store.hpp"
 #include "tests/viewer/scene_projection.hpp"
+#include "tests/viewer/stored_run_key.hpp"
 #include "tests/viewer/viewer_test_support.hpp"
 
 namespace haptoscope::viewer_test {
@@ -53,7 +54,7 @@ TEST(ViewerSelection, SelectedHypothesisCoversWhereItsObjectProjects) {
   nlohmann::json recipe = read_json(scratch / "first.json");
   auto run =
       session::load_results((scratch / "box.hsession").string(), recipe.at("method").get<std::string>(),
-                            recipe.at("params_hash").get<std::string>());
+                            stored_params_hash(scratch / "box.hsession", recipe));
   ASSERT_TRUE(run) << run.error().message;
   ASSERT_TRUE(run->has_value()) << "the render stored no run";
   const auto& hypotheses = (*run)->steps.at(kStep).hypotheses;

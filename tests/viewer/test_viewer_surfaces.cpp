@@ -15,6 +15,7 @@
 #include "core/geometry/pose.hpp"
 #include "core/session/results_store.hpp"
 #include "core/session/session_store.hpp"
+#include "tests/viewer/stored_run_key.hpp"
 #include "tests/viewer/viewer_test_support.hpp"
 
 namespace haptoscope::viewer_test {
@@ -63,7 +64,7 @@ bool is_scene_background(const cv::Vec3b& bgr) { return near_colour(bgr, 33, 36,
 // The run the renderer stored for the recipe's method and parameters.
 session::StoredRun stored_run(const fs::path& session_path, const nlohmann::json& recipe) {
   auto run = session::load_results(session_path.string(), recipe.at("method").get<std::string>(),
-                                   recipe.at("params_hash").get<std::string>());
+                                   stored_params_hash(session_path, recipe));
   EXPECT_TRUE(run.ok()) << run.error().message;
   EXPECT_TRUE(run.ok() && run->has_value()) << "the render stores the run";
   return run.ok() && run->has_value() ? **run : session::StoredRun{};
